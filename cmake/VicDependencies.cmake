@@ -1,0 +1,35 @@
+# Finds every dependency vic builds on; each is a Debian 12 package, named in the error.
+function(vic_require found package_name apt_name)
+  if(NOT ${found})
+    message(FATAL_ERROR
+      "vic: ${package_name} was not found. Install it with:\n"
+      "  sudo apt-get update && sudo apt-get install -y ${apt_name}")
+  endif()
+endfunction()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+vic_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+find_package(SuiteSparse QUIET)
+vic_require(SuiteSparse_FOUND "SuiteSparse (SPQR, CHOLMOD)" libsuitesparse-dev)
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs calib3d)
+vic_require(OpenCV_FOUND "OpenCV 4 (core, imgproc, imgcodecs, calib3d)" libopencv-dev)
+find_package(apriltag QUIET PATHS /usr/share/apriltag/cmake)
+vic_require(apriltag_FOUND "AprilTag 3" libapriltag-dev)
+find_package(yaml-cpp QUIET)
+vic_require(yaml-cpp_FOUND "yaml-cpp" libyaml-cpp-dev)
+find_package(nlohmann_json 3 QUIET)
+vic_require(nlohmann_json_FOUND "nlohmann-json" nlohmann-json3-dev)
+find_package(Threads REQUIRED)
+if(VIC_BUILD_TOOLS)
+  find_package(CLI11 QUIET)
+  vic_require(CLI11_FOUND "CLI11" libcli11-dev)
+endif()
+if(VIC_BUILD_TESTS)
+  find_package(GTest QUIET)
+  vic_require(GTest_FOUND "GoogleTest" libgtest-dev)
+endif()
+
+# yaml-cpp 0.7 on Debian exports the target `yaml-cpp` (no namespace).
+if(TARGET yaml-cpp AND NOT TARGET yaml-cpp::yaml-cpp)
+  add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)
+endif()

@@ -1,0 +1,360 @@
+/*
+ * vic.h - the stable C ABI of vic, camera-IMU calibration.
+ *
+ * This header is the whole public interface of libvic (vic.hpp is a header-only RAII wrapper over it).
+ * No C++ type, Eigen, OpenCV or AprilTag type appears here, and no exception crosses it.
+ *
+ * CONVENTIONS
+ *   Frames, units and signs are those of the project's conventions (README "Conventions"):
+ *   T_A_B maps coordinates from frame B to frame A (p_A = R_A_B p_B + t_A_B); 4x4 matrices are passed
+ *   as 16 doubles in row-major order; timestamps are int64 nanoseconds; durations are seconds;
+ *   timeshift_cam_imu follows Kalibr: t_imu = t_cam + timeshift_cam_imu.
+ *
+ * STATUS AND ERRORS
+ *   Every call that can fail returns a vic_status. VIC_OK is 0; the other values are pinned and new
+ *   ones are only ever appended. A failing call on a handle stores a one-line message that
+ *   vic_*_errmsg(handle) returns until the next failing call on that handle. Calls without a handle
+ *   (creation, vic_simulate_*) store their message in a thread-local slot read by vic_last_errmsg().
+ *   Bad input (malformed files, impossible values) gives VIC_ERROR_BAD_INPUT with a message of the
+ *   form "FILE:LINE: reason".
+ *
+ * THREAD SAFETY
+ *   Handles are not shared between threads without external locking: use one thread per handle at a
+ *   time. Calls that only read a handle (getters, taking const pointers) may run concurrently with
+ *   each other on the same handle. Different handles are fully independent; the library has no
+ *   global mutable state except the thread-local message of vic_last_errmsg().
+ *
+ * MEMORY
+ *   Every *_create / producing call has a *_destroy twin that accepts NULL. Strings returned as
+ *   const char* are owned by the handle (or are static) and stay valid until the handle is destroyed
+ *   or, for messages, until the next call on that handle.
+ */
+#ifndef VIC_H
+#define VIC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "vic_version.h"
+
+#if defined(_WIN32)
+#  define VIC_EXPORT
+#elif defined(VIC_BUILDING_LIBRARY)
+#  define VIC_EXPORT __attribute__((visibility("default")))
+#else
+#  define VIC_EXPORT
+#endif
+
+#if defined(__GNUC__)
+#  define VIC_NODISCARD __attribute__((warn_unused_result))
+#else
+#  define VIC_NODISCARD
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Version                                                                                        */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* VIC_VERSION_NUMBER of the library actually loaded (compare with the header's macro). */
+VIC_EXPORT unsigned vic_version_number(void);
+/* "MAJOR.MINOR.PATCH" of the library actually loaded; static storage. */
+VIC_EXPORT const char* vic_version_string(void);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Status codes (pinned values; appended only)                                                    */
+/* ---------------------------------------------------------------------------------------------- */
+
+typedef enum vic_status {
+  VIC_OK = 0,
+  VIC_ERROR_INVALID_ARGUMENT = 1, /* a NULL pointer, an index out of range, an unknown enum value */
+  VIC_ERROR_BAD_INPUT = 2,        /* malformed or impossible input data; message "FILE:LINE: reason" */
+  VIC_ERROR_IO = 3,               /* a file could not be written, or an output folder not created */
+  VIC_ERROR_NOT_OBSERVABLE = 4,   /* the data cannot determine a parameter group; message names it */
+  VIC_ERROR_DIVERGED = 5,         /* the estimator failed to converge to a usable estimate */
+  VIC_ERROR_NOT_IMPLEMENTED = 6,  /* the requested feature is not available in this build */
+  VIC_ERROR_OUT_OF_MEMORY = 7,
+  VIC_ERROR_INTERNAL = 8          /* a bug in vic: please report it with the message */
+} vic_status;
+
+/* A static, human-readable name for a status ("ok", "bad input", ...); never NULL. */
+VIC_EXPORT const char* vic_status_string(vic_status status);
+
+/* The message of the last failed handle-less call on this thread ("" if none). Thread-local. */
+VIC_EXPORT const char* vic_last_errmsg(void);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Models                                                                                         */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* Camera models (Kalibr's camchain names in brackets). The parameter vector of each model is its
+ * intrinsics followed by its distortion coefficients:
+ *   VIC_CAMERA_PINHOLE              [pinhole, none]         fu fv cu cv
+ *   VIC_CAMERA_PINHOLE_RADTAN       [pinhole, radtan]       fu fv cu cv k1 k2 p1 p2
+ *   VIC_CAMERA_PINHOLE_EQUIDISTANT  [pinhole, equidistant]  fu fv cu cv k1 k2 k3 k4
+ *   VIC_CAMERA_OMNI                 [omni, none]            xi fu fv cu cv
+ *   VIC_CAMERA_OMNI_RADTAN          [omni, radtan]          xi fu fv cu cv k1 k2 p1 p2
+ *   VIC_CAMERA_DS                   [ds, none]              xi alpha fu fv cu cv   (double sphere)
+ *   VIC_CAMERA_EUCM                 [eucm, none]            alpha beta fu fv cu cv
+ *   VIC_CAMERA_SCARAMUZZA           [scaramuzza, polynomial] s_x s_theta s_y x0 y0 a_0 ... a_n
+ *                                    (Hol 2010 eqs. 10-13; n + 1 >= 2 polynomial coefficients)   */
+typedef enum vic_camera_model {
+  VIC_CAMERA_PINHOLE = 0,
+  VIC_CAMERA_PINHOLE_RADTAN = 1,
+  VIC_CAMERA_PINHOLE_EQUIDISTANT = 2,
+  VIC_CAMERA_OMNI = 3,
+  VIC_CAMERA_OMNI_RADTAN = 4,
+  VIC_CAMERA_DS = 5,
+  VIC_CAMERA_EUCM = 6,
+  VIC_CAMERA_SCARAMUZZA = 7
+} vic_camera_model;
+
+/* Calibration targets. */
+typedef enum vic_target_type {
+  VIC_TARGET_APRILGRID = 0,
+  VIC_TARGET_CHECKERBOARD = 1
+} vic_target_type;
+
+/* IMU models (conventions: calibrated, scale-misalignment, scale-misalignment-gsens). */
+typedef enum vic_imu_model {
+  VIC_IMU_CALIBRATED = 0,               /* S_g = S_a = I, T_g = 0 */
+  VIC_IMU_SCALE_MISALIGNMENT = 1,       /* S_g lower triangular, S_a full */
+  VIC_IMU_SCALE_MISALIGNMENT_GSENS = 2  /* S_g, S_a and the g-sensitivity T_g (Nikolic 2016 eq. 10) */
+} vic_imu_model;
+
+/* The model's name as the CLI and JSON spell it ("calibrated", ...); NULL for an unknown value. */
+VIC_EXPORT const char* vic_imu_model_name(vic_imu_model model);
+/* Parses a name as the CLI spells it. VIC_ERROR_INVALID_ARGUMENT for an unknown name. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_imu_model_from_name(const char* name, vic_imu_model* model);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Dataset: IMU samples, camera frames of target-point correspondences, camera, target, IMU noise  */
+/* ---------------------------------------------------------------------------------------------- */
+
+typedef struct vic_dataset vic_dataset;
+
+/* An empty dataset (no camera, no target, no samples). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_create(vic_dataset** dataset);
+VIC_EXPORT void vic_dataset_destroy(vic_dataset* dataset);
+/* The message of the last failed call on this dataset ("" if none). */
+VIC_EXPORT const char* vic_dataset_errmsg(const vic_dataset* dataset);
+
+/* Loads a dataset folder in the EuRoC/ASL layout (mav0/imu0/data.csv, mav0/camN/data.csv and
+ * corners.csv, camchain.yaml, imu.yaml, target.yaml). camchain_yaml, imu_yaml and target_yaml, when
+ * not NULL, are used in place of the folder's files (Kalibr's --cam, --imu, --target). On failure
+ * *dataset is NULL and vic_last_errmsg() holds "FILE:LINE: reason". */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_load(const char* folder, const char* camchain_yaml,
+                                                     const char* imu_yaml, const char* target_yaml,
+                                                     vic_dataset** dataset);
+
+/* Writes the dataset as a folder in the same layout (created if missing; files written atomically,
+ * existing dataset files replaced). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_write(const vic_dataset* dataset, const char* folder);
+
+/* Appends IMU samples: t_ns[n] strictly increasing (also across calls), gyro[n][3] in rad/s and
+ * accel[n][3] in m/s^2, both in the IMU frame. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_add_imu(vic_dataset* dataset, size_t n,
+                                                        const int64_t* t_ns, const double* gyro,
+                                                        const double* accel);
+
+/* Sets camera `camera` (0-based; cameras are added in order, camera == camera_count adds one).
+ * params has vic_camera_param_count(model, ...) entries as documented at vic_camera_model;
+ * for VIC_CAMERA_SCARAMUZZA n_params = 5 + number of polynomial coefficients. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_set_camera(vic_dataset* dataset, size_t camera,
+                                                           const char* name, vic_camera_model model,
+                                                           const double* params, size_t n_params,
+                                                           int width, int height);
+
+/* Appends one frame of camera `camera` at stamp t_ns (strictly after the previous frame) with n
+ * correspondences: point_ids[n], uv[n][2] pixel positions (the top-left pixel's centre at (0, 0)),
+ * p_target[n][3] the points in the target frame (m). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_add_frame(vic_dataset* dataset, size_t camera,
+                                                          int64_t t_ns, size_t n,
+                                                          const int32_t* point_ids, const double* uv,
+                                                          const double* p_target);
+
+/* Target geometry (Kalibr's target.yaml). AprilGrid: tag rows/cols, tagSize (m), tagSpacing (ratio),
+ * tagBorderBits (1 or 2). Checkerboard: inner-corner rows/cols, row and column spacing (m). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_set_target_aprilgrid(vic_dataset* dataset, int tag_rows,
+                                                                     int tag_cols, double tag_size,
+                                                                     double tag_spacing,
+                                                                     int border_bits);
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_set_target_checkerboard(vic_dataset* dataset, int rows,
+                                                                        int cols, double row_spacing,
+                                                                        double col_spacing);
+
+/* IMU noise as Kalibr's imu.yaml: continuous-time densities and the sample rate (Hz). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_set_imu_noise(vic_dataset* dataset,
+                                                              double gyroscope_noise_density,
+                                                              double gyroscope_random_walk,
+                                                              double accelerometer_noise_density,
+                                                              double accelerometer_random_walk,
+                                                              double update_rate);
+
+/* Counts. */
+VIC_EXPORT size_t vic_dataset_imu_count(const vic_dataset* dataset);
+VIC_EXPORT size_t vic_dataset_camera_count(const vic_dataset* dataset);
+VIC_EXPORT size_t vic_dataset_frame_count(const vic_dataset* dataset, size_t camera);
+/* Total correspondences of a camera over all frames. */
+VIC_EXPORT size_t vic_dataset_corner_count(const vic_dataset* dataset, size_t camera);
+
+/* Copies IMU samples [first, first + n) into t_ns[n], gyro[n][3], accel[n][3] (any may be NULL). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_imu(const vic_dataset* dataset, size_t first, size_t n,
+                                                        int64_t* t_ns, double* gyro, double* accel);
+
+/* Frame `frame` of camera `camera`: its stamp and its number of correspondences. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_frame(const vic_dataset* dataset, size_t camera,
+                                                          size_t frame, int64_t* t_ns,
+                                                          size_t* n_points);
+/* Copies the frame's correspondences into arrays of capacity >= its n_points (any may be NULL). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_frame_points(const vic_dataset* dataset,
+                                                                 size_t camera, size_t frame,
+                                                                 int32_t* point_ids, double* uv,
+                                                                 double* p_target);
+
+/* Camera `camera`: model, resolution, and its parameter count; params (capacity >= *n_params, may
+ * be NULL to query the count) receives the parameters. name may be NULL; it is owned by the dataset. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_camera(const vic_dataset* dataset, size_t camera,
+                                                           const char** name, vic_camera_model* model,
+                                                           double* params, size_t* n_params,
+                                                           int* width, int* height);
+
+/* Target: its type, grid size and spacing as given to the setters (unused fields set to 0). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_target(const vic_dataset* dataset,
+                                                           vic_target_type* type, int* rows, int* cols,
+                                                           double* size_or_row_spacing,
+                                                           double* spacing_or_col_spacing,
+                                                           int* border_bits);
+
+/* IMU noise (any pointer may be NULL). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_imu_noise(const vic_dataset* dataset,
+                                                              double* gyroscope_noise_density,
+                                                              double* gyroscope_random_walk,
+                                                              double* accelerometer_noise_density,
+                                                              double* accelerometer_random_walk,
+                                                              double* update_rate);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Result: a calibration (or a simulator's ground truth, backend "truth")                          */
+/* ---------------------------------------------------------------------------------------------- */
+
+typedef struct vic_result vic_result;
+
+VIC_EXPORT void vic_result_destroy(vic_result* result);
+VIC_EXPORT const char* vic_result_errmsg(const vic_result* result);
+
+/* Which 3x3 IMU matrix to read (result JSON "imu" keys). */
+typedef enum vic_imu_matrix {
+  VIC_MATRIX_GYRO_SCALE_MISALIGNMENT = 0,  /* S_g */
+  VIC_MATRIX_GYRO_G_SENSITIVITY = 1,       /* T_g */
+  VIC_MATRIX_ACCEL_SCALE_MISALIGNMENT = 2  /* S_a */
+} vic_imu_matrix;
+
+/* Which 3-vector to read. */
+typedef enum vic_result_vector {
+  VIC_VECTOR_GYRO_BIAS = 0,        /* mean over the dataset, rad/s */
+  VIC_VECTOR_ACCEL_BIAS = 1,       /* mean over the dataset, m/s^2 */
+  VIC_VECTOR_GRAVITY_TARGET = 2    /* g expressed in the target frame, m/s^2 */
+} vic_result_vector;
+
+/* Backend ("batch-ml", "ekf-pem", "truth") and IMU model names; owned by the result. */
+VIC_EXPORT const char* vic_result_backend(const vic_result* result);
+VIC_EXPORT const char* vic_result_imu_model(const vic_result* result);
+/* 1 if the estimator converged, 0 otherwise. */
+VIC_EXPORT int vic_result_converged(const vic_result* result);
+VIC_EXPORT int vic_result_iterations(const vic_result* result);
+VIC_EXPORT double vic_result_runtime_s(const vic_result* result);
+VIC_EXPORT size_t vic_result_camera_count(const vic_result* result);
+
+/* Camera `camera`'s extrinsics, 16 doubles row-major. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_T_cam_imu(const vic_result* result, size_t camera,
+                                                         double T_cam_imu[16]);
+/* timeshift_cam_imu (s): t_imu = t_cam + timeshift_cam_imu. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_timeshift(const vic_result* result, size_t camera,
+                                                         double* timeshift_cam_imu);
+/* Rolling-shutter line delay (s/row); *has_value = 0 when the model has no line delay (JSON null). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_line_delay(const vic_result* result, size_t camera,
+                                                          int* has_value, double* line_delay);
+/* 1-sigma of d in R_cam_imu = R^_cam_imu Exp(d) (rad), of p_imu_cam (m), and of the time shift (s;
+ * 0 when the shift was not estimated). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_sigmas(const vic_result* result, size_t camera,
+                                                      double sigma_rotation_rad[3],
+                                                      double sigma_translation_m[3],
+                                                      double* sigma_timeshift_s);
+/* The 6x6 covariance of (d, p_imu_cam), row-major, 36 doubles. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_extrinsic_covariance(const vic_result* result,
+                                                                    size_t camera, double cov[36]);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_imu_matrix(const vic_result* result, vic_imu_matrix which,
+                                                          double matrix[9]);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_vector3(const vic_result* result, vic_result_vector which,
+                                                       double vector[3]);
+/* Reprojection RMS (px) and the cost per degree of freedom of the normalised residuals. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_residuals(const vic_result* result,
+                                                         double* reprojection_rms_px,
+                                                         double* normalized_cost);
+
+/* The result object of the CLI's `calibrate --json`, as a NUL-terminated UTF-8 string owned by the
+ * result (valid until it is destroyed). NULL on failure (see vic_result_errmsg). */
+VIC_EXPORT const char* vic_result_json(const vic_result* result);
+/* Writes the result JSON / YAML to a file atomically (a temporary beside it, then renamed). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_json(const vic_result* result, const char* path);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_yaml(const vic_result* result, const char* path);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Simulator                                                                                      */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* Simulates a dataset from a configuration (README "Simulator configuration"). config_yaml is the
+ * configuration's YAML text (JSON is YAML too), or NULL for the defaults; config_name names it in
+ * error messages (e.g. its file path; may be NULL). When out_dir is not NULL the dataset folder and
+ * out_dir/truth.yaml are written. dataset and truth may each be NULL when not wanted. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_simulate(const char* config_yaml, const char* config_name,
+                                                 const char* out_dir, vic_dataset** dataset,
+                                                 vic_result** truth);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Calibration                                                                                    */
+/* ---------------------------------------------------------------------------------------------- */
+
+typedef enum vic_backend {
+  VIC_BACKEND_BATCH_ML = 0,  /* Nikolic et al. 2016: batch maximum likelihood, sparse QR */
+  VIC_BACKEND_EKF_PEM = 1    /* Hol et al. 2010: EKF predictor, prediction-error minimisation */
+} vic_backend;
+
+/* Calibrator options, set by enum (value types in brackets). */
+typedef enum vic_option {
+  VIC_OPT_IMU_MODEL = 0,            /* [int] a vic_imu_model; default VIC_IMU_CALIBRATED */
+  VIC_OPT_ESTIMATE_TIMESHIFT = 1,   /* [int] 0 or 1; default 1 */
+  VIC_OPT_MAX_ITERATIONS = 2,       /* [int] >= 1; default 50 */
+  VIC_OPT_VERBOSE = 3               /* [int] 0 quiet, 1 progress on stderr; default 0 */
+} vic_option;
+
+typedef struct vic_calibrator vic_calibrator;
+
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_create(vic_backend backend,
+                                                          vic_calibrator** calibrator);
+VIC_EXPORT void vic_calibrator_destroy(vic_calibrator* calibrator);
+VIC_EXPORT const char* vic_calibrator_errmsg(const vic_calibrator* calibrator);
+/* The backend's name as the CLI spells it ("batch-ml", "ekf-pem"); NULL for an unknown value. */
+VIC_EXPORT const char* vic_backend_name(vic_backend backend);
+VIC_EXPORT VIC_NODISCARD vic_status vic_backend_from_name(const char* name, vic_backend* backend);
+
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
+                                                           int64_t value);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_double(vic_calibrator* calibrator,
+                                                              vic_option option, double value);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_get_int(const vic_calibrator* calibrator,
+                                                           vic_option option, int64_t* value);
+
+/* Calibrates the dataset. On success *result is a new result the caller destroys. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_run(vic_calibrator* calibrator,
+                                                       const vic_dataset* dataset, vic_result** result);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* VIC_H */
