@@ -18,5 +18,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vicConfigVersion.cm
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vicConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vicConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vic)
 
+# vic.pc locates the prefix relative to itself, so it stays right under `cmake --install --prefix`.
+file(RELATIVE_PATH VIC_PC_RELATIVE_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" VIC_PC_RELATIVE_PREFIX "${VIC_PC_RELATIVE_PREFIX}")
 configure_file(cmake/vic.pc.in ${CMAKE_CURRENT_BINARY_DIR}/vic.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vic.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

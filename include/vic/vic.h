@@ -13,15 +13,20 @@
  * STATUS AND ERRORS
  *   Every call that can fail returns a vic_status. VIC_OK is 0; the other values are pinned and new
  *   ones are only ever appended. A failing call on a handle stores a one-line message that
- *   vic_*_errmsg(handle) returns until the next failing call on that handle. Calls without a handle
- *   (creation, vic_simulate_*) store their message in a thread-local slot read by vic_last_errmsg().
- *   Bad input (malformed files, impossible values) gives VIC_ERROR_BAD_INPUT with a message of the
- *   form "FILE:LINE: reason".
+ *   vic_*_errmsg(handle) returns until the next failing call on that handle. Every failing call,
+ *   with a handle or without (creation, loading, vic_simulate), also stores its message in a
+ *   thread-local slot read by vic_last_errmsg(). Bad input (malformed files, impossible values)
+ *   gives VIC_ERROR_BAD_INPUT with a message of the form "FILE:LINE: reason"; for data passed in
+ *   memory the function's name takes the place of FILE:LINE. A NULL handle or out-pointer, an index
+ *   out of range or an unknown enum value gives VIC_ERROR_INVALID_ARGUMENT, and a failed call
+ *   leaves its handle unchanged. Getters that return a value rather than a status (counts, names,
+ *   flags) return 0 / NULL on such an error and record its message.
  *
  * THREAD SAFETY
  *   Handles are not shared between threads without external locking: use one thread per handle at a
  *   time. Calls that only read a handle (getters, taking const pointers) may run concurrently with
- *   each other on the same handle. Different handles are fully independent; the library has no
+ *   each other on the same handle; read a handle's message only while no other thread uses the handle
+ *   (vic_last_errmsg() is always safe). Different handles are fully independent; the library has no
  *   global mutable state except the thread-local message of vic_last_errmsg().
  *
  * MEMORY
@@ -83,7 +88,7 @@ typedef enum vic_status {
 /* A static, human-readable name for a status ("ok", "bad input", ...); never NULL. */
 VIC_EXPORT const char* vic_status_string(vic_status status);
 
-/* The message of the last failed handle-less call on this thread ("" if none). Thread-local. */
+/* The message of the last failed call on this thread ("" if none). Thread-local. */
 VIC_EXPORT const char* vic_last_errmsg(void);
 
 /* ---------------------------------------------------------------------------------------------- */
@@ -139,7 +144,7 @@ typedef struct vic_dataset vic_dataset;
 /* An empty dataset (no camera, no target, no samples). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_create(vic_dataset** dataset);
 VIC_EXPORT void vic_dataset_destroy(vic_dataset* dataset);
-/* The message of the last failed call on this dataset ("" if none). */
+/* The message of the last failed call on this dataset ("" if none; a static message for NULL). */
 VIC_EXPORT const char* vic_dataset_errmsg(const vic_dataset* dataset);
 
 /* Loads a dataset folder in the EuRoC/ASL layout (mav0/imu0/data.csv, mav0/camN/data.csv and
@@ -155,22 +160,27 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_load(const char* folder, const c
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_write(const vic_dataset* dataset, const char* folder);
 
 /* Appends IMU samples: t_ns[n] strictly increasing (also across calls), gyro[n][3] in rad/s and
- * accel[n][3] in m/s^2, both in the IMU frame. */
+ * accel[n][3] in m/s^2, both in the IMU frame. A stamp not after its predecessor or a value that is
+ * not finite gives VIC_ERROR_BAD_INPUT naming the sample, and nothing is appended. n = 0 does
+ * nothing (the arrays may then be NULL). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_add_imu(vic_dataset* dataset, size_t n,
                                                         const int64_t* t_ns, const double* gyro,
                                                         const double* accel);
 
-/* Sets camera `camera` (0-based; cameras are added in order, camera == camera_count adds one).
- * params has vic_camera_param_count(model, ...) entries as documented at vic_camera_model;
- * for VIC_CAMERA_SCARAMUZZA n_params = 5 + number of polynomial coefficients. */
+/* Sets camera `camera` (0-based; cameras are added in order, camera == camera_count adds one, a
+ * smaller index replaces that camera's name and model and keeps its frames). params has the n_params
+ * entries documented at vic_camera_model; for VIC_CAMERA_SCARAMUZZA n_params = 5 + number of
+ * polynomial coefficients. name NULL means "camN". A wrong count, an impossible value or a
+ * non-positive width/height gives VIC_ERROR_BAD_INPUT. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_set_camera(vic_dataset* dataset, size_t camera,
                                                            const char* name, vic_camera_model model,
                                                            const double* params, size_t n_params,
                                                            int width, int height);
 
-/* Appends one frame of camera `camera` at stamp t_ns (strictly after the previous frame) with n
- * correspondences: point_ids[n], uv[n][2] pixel positions (the top-left pixel's centre at (0, 0)),
- * p_target[n][3] the points in the target frame (m). */
+/* Appends one frame of camera `camera` at stamp t_ns (strictly after the previous frame) with n >= 1
+ * correspondences: point_ids[n] (each id once), uv[n][2] pixel positions (the top-left pixel's centre
+ * at (0, 0)), p_target[n][3] the points in the target frame (m). A stamp not after the previous
+ * frame's, a repeated id or a value that is not finite gives VIC_ERROR_BAD_INPUT. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_add_frame(vic_dataset* dataset, size_t camera,
                                                           int64_t t_ns, size_t n,
                                                           const int32_t* point_ids, const double* uv,
@@ -205,7 +215,7 @@ VIC_EXPORT size_t vic_dataset_corner_count(const vic_dataset* dataset, size_t ca
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_imu(const vic_dataset* dataset, size_t first, size_t n,
                                                         int64_t* t_ns, double* gyro, double* accel);
 
-/* Frame `frame` of camera `camera`: its stamp and its number of correspondences. */
+/* Frame `frame` of camera `camera`: its stamp and its number of correspondences (either may be NULL). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_frame(const vic_dataset* dataset, size_t camera,
                                                           size_t frame, int64_t* t_ns,
                                                           size_t* n_points);
@@ -215,21 +225,24 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_frame_points(const vic_datas
                                                                  int32_t* point_ids, double* uv,
                                                                  double* p_target);
 
-/* Camera `camera`: model, resolution, and its parameter count; params (capacity >= *n_params, may
- * be NULL to query the count) receives the parameters. name may be NULL; it is owned by the dataset. */
+/* Camera `camera`: name (owned by the dataset), model, parameters and resolution; each output may be
+ * NULL. *n_params is in/out: on input the capacity of params (when params is not NULL), on output the
+ * camera's parameter count. params NULL queries the count; a capacity below it gives
+ * VIC_ERROR_INVALID_ARGUMENT (with *n_params set to the count). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_camera(const vic_dataset* dataset, size_t camera,
                                                            const char** name, vic_camera_model* model,
                                                            double* params, size_t* n_params,
                                                            int* width, int* height);
 
-/* Target: its type, grid size and spacing as given to the setters (unused fields set to 0). */
+/* Target: its type, grid size and spacing as given to the setters (border_bits is 0 for a
+ * checkerboard); each output may be NULL. VIC_ERROR_INVALID_ARGUMENT if the dataset has no target. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_target(const vic_dataset* dataset,
                                                            vic_target_type* type, int* rows, int* cols,
                                                            double* size_or_row_spacing,
                                                            double* spacing_or_col_spacing,
                                                            int* border_bits);
 
-/* IMU noise (any pointer may be NULL). */
+/* IMU noise (any pointer may be NULL). VIC_ERROR_INVALID_ARGUMENT if the dataset has none. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_dataset_get_imu_noise(const vic_dataset* dataset,
                                                               double* gyroscope_noise_density,
                                                               double* gyroscope_random_walk,
@@ -279,7 +292,7 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_result_timeshift(const vic_result* resul
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_line_delay(const vic_result* result, size_t camera,
                                                           int* has_value, double* line_delay);
 /* 1-sigma of d in R_cam_imu = R^_cam_imu Exp(d) (rad), of p_imu_cam (m), and of the time shift (s;
- * 0 when the shift was not estimated). */
+ * 0 when the shift was not estimated). Each output may be NULL. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_sigmas(const vic_result* result, size_t camera,
                                                       double sigma_rotation_rad[3],
                                                       double sigma_translation_m[3],
@@ -291,7 +304,8 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_result_imu_matrix(const vic_result* resu
                                                           double matrix[9]);
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_vector3(const vic_result* result, vic_result_vector which,
                                                        double vector[3]);
-/* Reprojection RMS (px) and the cost per degree of freedom of the normalised residuals. */
+/* Reprojection RMS (px) and the cost per degree of freedom of the normalised residuals (either may
+ * be NULL). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_residuals(const vic_result* result,
                                                          double* reprojection_rms_px,
                                                          double* normalized_cost);
@@ -299,7 +313,8 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_result_residuals(const vic_result* resul
 /* The result object of the CLI's `calibrate --json`, as a NUL-terminated UTF-8 string owned by the
  * result (valid until it is destroyed). NULL on failure (see vic_result_errmsg). */
 VIC_EXPORT const char* vic_result_json(const vic_result* result);
-/* Writes the result JSON / YAML to a file atomically (a temporary beside it, then renamed). */
+/* Writes the result JSON / YAML to a file atomically (a temporary beside it, then renamed; missing
+ * parent folders are created). VIC_ERROR_IO if it cannot be written. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_json(const vic_result* result, const char* path);
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_yaml(const vic_result* result, const char* path);
 
@@ -342,6 +357,9 @@ VIC_EXPORT const char* vic_calibrator_errmsg(const vic_calibrator* calibrator);
 VIC_EXPORT const char* vic_backend_name(vic_backend backend);
 VIC_EXPORT VIC_NODISCARD vic_status vic_backend_from_name(const char* name, vic_backend* backend);
 
+/* Sets an option; a value outside the option's range, or an option of the other value type, gives
+ * VIC_ERROR_INVALID_ARGUMENT. (Every option of this version is an integer; set_double exists for the
+ * floating-point options to come.) */
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
                                                            int64_t value);
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_double(vic_calibrator* calibrator,
@@ -349,9 +367,161 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_double(vic_calibrator* ca
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_get_int(const vic_calibrator* calibrator,
                                                            vic_option option, int64_t* value);
 
-/* Calibrates the dataset. On success *result is a new result the caller destroys. */
+/* Calibrates the dataset. On success *result is a new result the caller destroys; on failure it is
+ * NULL and the calibrator's message says why (VIC_ERROR_NOT_OBSERVABLE names the parameter group). */
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_run(vic_calibrator* calibrator,
                                                        const vic_dataset* dataset, vic_result** result);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* IMU noise identification                                                                       */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* Identifies the IMU noise model from a recording at rest (`vic noise`): per axis, the overlapping
+ * Allan deviation with 95 % intervals, a weighted least-squares fit of white noise, bias random walk,
+ * bias instability and rate ramp on it, and the maximum-likelihood white noise and random walk on
+ * the raw samples. Kalibr's imu.yaml keys take the worst axis of each triad (Nikolic 2016 Sec. V-B).
+ * Units, with u = rad/s for the gyroscope and m/s^2 for the accelerometer: noise densities
+ * u/sqrt(Hz), random walks u/s/sqrt(Hz), bias instability u, rate ramp u/s, tau s. */
+typedef struct vic_noise_result vic_noise_result;
+
+typedef enum vic_noise_sensor {
+  VIC_NOISE_GYROSCOPE = 0,
+  VIC_NOISE_ACCELEROMETER = 1
+} vic_noise_sensor;
+
+typedef enum vic_noise_parameter {
+  VIC_NOISE_DENSITY = 0,            /* white noise density: maximum likelihood, 95 % interval */
+  VIC_NOISE_RANDOM_WALK = 1,        /* bias random walk: maximum likelihood, 95 % interval; 0 with
+                                       the interval [0, upper bound] when the recording cannot tell
+                                       it from 0 */
+  VIC_NOISE_BIAS_INSTABILITY = 2,   /* B of the Allan fit (floor B sqrt(2 ln 2 / pi)); no interval */
+  VIC_NOISE_RATE_RAMP = 3,          /* R of the Allan fit; no interval */
+  VIC_NOISE_ALLAN_DENSITY = 4,      /* the Allan fit's white noise density; no interval */
+  VIC_NOISE_ALLAN_RANDOM_WALK = 5   /* the Allan fit's random walk; no interval */
+} vic_noise_parameter;
+
+/* Identifies the noise of the dataset's IMU samples. On success *result is a new result the caller
+ * destroys; on failure it is NULL and vic_last_errmsg() says why: VIC_ERROR_BAD_INPUT for a
+ * recording shorter than 10 s or 1000 samples, gaps lacking more than 1 % of the samples, a channel
+ * that is constant or not finite, or a mean accelerometer norm outside [0.8, 1.2] g;
+ * VIC_ERROR_NOT_OBSERVABLE, with a message saying that the recording is not static and where the
+ * unit moved, when it moved. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_identify(const vic_dataset* dataset,
+                                                       vic_noise_result** result);
+/* The same from a file: a dataset folder (only its mav0/imu0/data.csv is read) or an IMU CSV in the
+ * EuRoC format. Malformed files give VIC_ERROR_BAD_INPUT with "FILE:LINE: reason". */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_identify_path(const char* path,
+                                                            vic_noise_result** result);
+VIC_EXPORT void vic_noise_result_destroy(vic_noise_result* result);
+VIC_EXPORT const char* vic_noise_result_errmsg(const vic_noise_result* result);
+
+/* Kalibr's imu.yaml values: the worst axis of each triad, update_rate the measured sample rate (Hz).
+ * Any pointer may be NULL. When the worst random walk is an unresolved one, its key holds the upper
+ * bound of its interval (a warning says so). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_result_kalibr(const vic_noise_result* result,
+                                                            double* gyroscope_noise_density,
+                                                            double* gyroscope_random_walk,
+                                                            double* accelerometer_noise_density,
+                                                            double* accelerometer_random_walk,
+                                                            double* update_rate);
+/* One parameter of one axis (0 x, 1 y, 2 z) with its 95 % interval (NaN when the parameter has
+ * none). ci95_low and ci95_high may be NULL. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_result_axis(const vic_noise_result* result,
+                                                          vic_noise_sensor sensor, int axis,
+                                                          vic_noise_parameter parameter, double* value,
+                                                          double* ci95_low, double* ci95_high);
+/* The axis whose value the Kalibr key takes, for VIC_NOISE_DENSITY or VIC_NOISE_RANDOM_WALK. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_result_worst_axis(const vic_noise_result* result,
+                                                                vic_noise_sensor sensor,
+                                                                vic_noise_parameter parameter,
+                                                                int* axis);
+
+/* The Allan curves for plotting (as Nikolic 2016 Fig. 5): tau_count cluster times on a log grid. */
+VIC_EXPORT size_t vic_noise_result_tau_count(const vic_noise_result* result);
+/* Copies tau_count values into each array that is not NULL: tau (s), the overlapping Allan
+ * deviation, its 95 % interval, the four-term Allan fit, and the maximum-likelihood white noise +
+ * random walk model (the one calibration uses). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_result_allan(const vic_noise_result* result,
+                                                           vic_noise_sensor sensor, int axis,
+                                                           double* tau, double* adev,
+                                                           double* adev_ci95_low,
+                                                           double* adev_ci95_high, double* fit_adev,
+                                                           double* model_adev);
+
+/* Warnings, one line each: a recording too short for the random walk (with the length it would
+ * need), a disturbance, gaps, bias instability or drift that the white + random-walk model leaves
+ * out. Strings owned by the result. */
+VIC_EXPORT size_t vic_noise_result_warning_count(const vic_noise_result* result);
+VIC_EXPORT const char* vic_noise_result_warning(const vic_noise_result* result, size_t index);
+
+/* The object `vic noise --json` prints (the five Kalibr keys at the top level, per-axis values with
+ * their intervals, the Allan curves, the warnings) as a NUL-terminated UTF-8 string owned by the
+ * result. NULL on failure. */
+VIC_EXPORT const char* vic_noise_result_json(const vic_noise_result* result);
+/* Kalibr's imu.yaml text (the five keys, rostopic /imu0, the per-axis values and warnings as
+ * comments), owned by the result; NULL on failure. vic_noise_result_write_imu_yaml writes it to a
+ * file atomically. */
+VIC_EXPORT const char* vic_noise_result_imu_yaml(const vic_noise_result* result);
+VIC_EXPORT VIC_NODISCARD vic_status vic_noise_result_write_imu_yaml(const vic_noise_result* result,
+                                                                    const char* path);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Target detection                                                                               */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* Detection finds the dataset's target in 8-bit grey images: Kalibr's AprilGrid (tag36h11 with a
+ * black border of tagBorderBits, small black squares in the gaps' crossings) or a checkerboard's
+ * inner corners. Corners are refined to sub-pixel as X-junctions, with ids and target positions as
+ * the conventions define them (checkerboard: its x axis along a row of ids, z into the board, the
+ * square bounded by ids 0, 1, cols and cols + 1 black). The camera's model checks every detection:
+ * the target's pose is fitted to the points, a tag (or corner) whose residual is far above the
+ * frame's noise is dropped, and a frame with too little of the target left (fewer than 4 tags, a
+ * quarter of a checkerboard's corners) or an RMS residual above 1 px is rejected. */
+
+/* The target's number of point ids: 4 tag_rows tag_cols (AprilGrid), rows cols (checkerboard);
+ * 0 when the dataset has no target. */
+VIC_EXPORT size_t vic_target_point_count(const vic_dataset* dataset);
+
+/* Detects the target in one image of camera `camera`: gray holds height rows of width pixels, row r
+ * starting at gray + r * stride (stride >= width); width x height must be the camera's resolution.
+ * On success *n_points (0 when the target is not found or the detection is rejected) points are
+ * copied, in increasing id order, into point_ids[], uv[][2] (px, the top-left pixel's centre at
+ * (0, 0)) and p_target[][3] (m, target frame), each of room for `capacity` points (any of the
+ * three may be NULL). capacity must be at least vic_target_point_count(dataset), else
+ * VIC_ERROR_INVALID_ARGUMENT with *n_points set to that count. Each call sets up a detector (a few
+ * ms); vic_detect_dataset detects many images at once. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_detect_image(const vic_dataset* dataset, size_t camera,
+                                                     const uint8_t* gray, int width, int height,
+                                                     size_t stride, size_t capacity,
+                                                     int32_t* point_ids, double* uv,
+                                                     double* p_target, size_t* n_points);
+
+/* What vic_detect_dataset counts (indices into its counts[]; values pinned, appended only). */
+typedef enum vic_detect_count {
+  VIC_DETECT_IMAGES = 0,           /* images named in mav0/camN/data.csv */
+  VIC_DETECT_FRAMES = 1,           /* frames with an accepted detection (frames of corners.csv) */
+  VIC_DETECT_CORNERS = 2,          /* their points (rows of corners.csv) */
+  VIC_DETECT_REJECTED_FRAMES = 3,  /* target found but rejected: too little of it, or inconsistent */
+  VIC_DETECT_DROPPED_POINTS = 4,   /* points found but dropped by the checks */
+  VIC_DETECT_BLANK_IMAGES = 5,     /* images of a single grey level (all black, ...) */
+  VIC_DETECT_KEPT = 6              /* 1: corners.csv existed and was kept (redetect == 0) */
+} vic_detect_count;
+#define VIC_DETECT_NUM_COUNTS 7
+/* VIC_DETECT_NUM_COUNTS of the library actually loaded. */
+VIC_EXPORT size_t vic_detect_num_counts(void);
+
+/* Detects the target in every image of camera `camera` of a dataset loaded from a folder (the
+ * images mav0/camN/data.csv names, in mav0/camN/data/), replaces the camera's frames with the
+ * detections and writes them to mav0/camN/corners.csv atomically. When that file exists and
+ * redetect is 0, its corners are kept: nothing is detected or written. Frames run in parallel on
+ * `threads` threads (0: one per core); the result does not depend on their number. counts, when
+ * not NULL, receives the first min(n_counts, VIC_DETECT_NUM_COUNTS) counts of vic_detect_count.
+ * Errors: VIC_ERROR_BAD_INPUT "FILE: reason" for the first image (in data.csv's order) that is
+ * missing, unreadable or not of the camera's resolution (nothing is written then), for a dataset
+ * without target or a camera without images; VIC_ERROR_IO when corners.csv cannot be written. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_detect_dataset(vic_dataset* dataset, size_t camera,
+                                                       int redetect, int threads, size_t n_counts,
+                                                       size_t* counts);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -53,6 +53,11 @@ class CameraModel {
       : params_(std::move(params)), width_(width), height_(height) {}
   // Model-specific parameter checks (e.g. positive focal lengths); throw on violation.
   virtual void validate(const Eigen::VectorXd& params) const = 0;
+  // Recomputes what a model derives from params_ (e.g. its domain's bound); called after each change.
+  virtual void params_changed() {}
+  // Checks the image size, finiteness and validate(params_), then calls params_changed(); every
+  // model's constructor ends with it. Throws vic::Error(VIC_ERROR_BAD_INPUT).
+  void init();
 
   Eigen::VectorXd params_;
   int width_;

@@ -27,9 +27,11 @@ struct Target {
   // Number of point ids: (2 rows) x (2 cols) for an AprilGrid, rows x cols for a checkerboard.
   int num_points() const;
   bool valid_id(int id) const { return id >= 0 && id < num_points(); }
-  // Position in the target frame T (z = 0) of point `id` (Kalibr's layout).
+  // Position in the target frame T (z = 0) of point `id` (Kalibr's layout); throws
+  // vic::Error(VIC_ERROR_INVALID_ARGUMENT) for an id outside [0, num_points()).
   Eigen::Vector3d point(int id) const;
-  // AprilGrid: the ids of tag `tag`'s corners (lower-left, lower-right, upper-right, upper-left).
+  // AprilGrid: the ids of tag `tag`'s corners (lower-left, lower-right, upper-right, upper-left);
+  // throws vic::Error(VIC_ERROR_INVALID_ARGUMENT) for a checkerboard or a tag outside [0, num_tags()).
   std::array<int, 4> tag_corner_ids(int tag) const;
   int num_tags() const { return type == VIC_TARGET_APRILGRID ? rows * cols : 0; }
 };

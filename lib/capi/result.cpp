@@ -1,0 +1,159 @@
+// vic_result: reading a calibration (or a simulator's ground truth) field by field (vic.h "Result").
+#include <string>
+
+#include "capi/handles.hpp"
+
+using vic::capi::guard;
+using vic::capi::require_index;
+using vic::capi::require_non_null;
+using vic::capi::slot_of;
+using vic::capi::throw_invalid_argument;
+
+namespace {
+
+const vic::CalibrationResult& result_of(const char* function, const vic_result* result) {
+  require_non_null(function, result, "result");
+  return result->result;
+}
+
+const vic::CameraCalibration& camera_of(const char* function, const vic_result* result, size_t camera) {
+  const vic::CalibrationResult& r = result_of(function, result);
+  require_index(function, camera, r.cameras.size(), "camera");
+  return r.cameras[camera];
+}
+
+// Copies a fixed-size Eigen matrix into a row-major C array.
+template <class Matrix>
+void copy_row_major(const Matrix& matrix, double* out) {
+  for (int r = 0; r < matrix.rows(); ++r) {
+    for (int c = 0; c < matrix.cols(); ++c) out[r * matrix.cols() + c] = matrix(r, c);
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+void vic_result_destroy(vic_result* result) { delete result; }
+
+const char* vic_result_errmsg(const vic_result* result) {
+  return result == nullptr ? "vic_result_errmsg: result is NULL" : result->error.get();
+}
+
+const char* vic_result_backend(const vic_result* result) {
+  const char* name = nullptr;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { name = result_of(fn, result).backend.c_str(); });
+  return name;
+}
+
+const char* vic_result_imu_model(const vic_result* result) {
+  const char* name = nullptr;
+  (void)guard(slot_of(result), __func__,
+              [&](const char* fn) { name = vic_imu_model_name(result_of(fn, result).imu_model); });
+  return name;
+}
+
+int vic_result_converged(const vic_result* result) {
+  int converged = 0;
+  (void)guard(slot_of(result), __func__,
+              [&](const char* fn) { converged = result_of(fn, result).converged ? 1 : 0; });
+  return converged;
+}
+
+int vic_result_iterations(const vic_result* result) {
+  int iterations = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { iterations = result_of(fn, result).iterations; });
+  return iterations;
+}
+
+double vic_result_runtime_s(const vic_result* result) {
+  double runtime_s = 0.0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { runtime_s = result_of(fn, result).runtime_s; });
+  return runtime_s;
+}
+
+size_t vic_result_camera_count(const vic_result* result) {
+  size_t count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).cameras.size(); });
+  return count;
+}
+
+vic_status vic_result_T_cam_imu(const vic_result* result, size_t camera, double T_cam_imu[16]) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CameraCalibration& c = camera_of(fn, result, camera);
+    require_non_null(fn, T_cam_imu, "T_cam_imu");
+    copy_row_major(c.T_cam_imu, T_cam_imu);
+  });
+}
+
+vic_status vic_result_timeshift(const vic_result* result, size_t camera, double* timeshift_cam_imu) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CameraCalibration& c = camera_of(fn, result, camera);
+    require_non_null(fn, timeshift_cam_imu, "timeshift_cam_imu");
+    *timeshift_cam_imu = c.timeshift_cam_imu;
+  });
+}
+
+vic_status vic_result_line_delay(const vic_result* result, size_t camera, int* has_value, double* line_delay) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CameraCalibration& c = camera_of(fn, result, camera);
+    require_non_null(fn, has_value, "has_value");
+    require_non_null(fn, line_delay, "line_delay");
+    *has_value = c.line_delay.has_value() ? 1 : 0;
+    *line_delay = c.line_delay.value_or(0.0);
+  });
+}
+
+vic_status vic_result_sigmas(const vic_result* result, size_t camera, double sigma_rotation_rad[3],
+                             double sigma_translation_m[3], double* sigma_timeshift_s) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CameraCalibration& c = camera_of(fn, result, camera);
+    if (sigma_rotation_rad != nullptr) copy_row_major(c.sigma_rotation_rad, sigma_rotation_rad);
+    if (sigma_translation_m != nullptr) copy_row_major(c.sigma_translation_m, sigma_translation_m);
+    if (sigma_timeshift_s != nullptr) *sigma_timeshift_s = c.sigma_timeshift_s;
+  });
+}
+
+vic_status vic_result_extrinsic_covariance(const vic_result* result, size_t camera, double cov[36]) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CameraCalibration& c = camera_of(fn, result, camera);
+    require_non_null(fn, cov, "cov");
+    copy_row_major(c.cov_extrinsic, cov);
+  });
+}
+
+vic_status vic_result_imu_matrix(const vic_result* result, vic_imu_matrix which, double matrix[9]) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    require_non_null(fn, matrix, "matrix");
+    switch (which) {
+      case VIC_MATRIX_GYRO_SCALE_MISALIGNMENT: copy_row_major(r.imu.S_g, matrix); return;
+      case VIC_MATRIX_GYRO_G_SENSITIVITY: copy_row_major(r.imu.T_g, matrix); return;
+      case VIC_MATRIX_ACCEL_SCALE_MISALIGNMENT: copy_row_major(r.imu.S_a, matrix); return;
+    }
+    throw_invalid_argument(fn, "unknown IMU matrix " + std::to_string(static_cast<int>(which)));
+  });
+}
+
+vic_status vic_result_vector3(const vic_result* result, vic_result_vector which, double vector[3]) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    require_non_null(fn, vector, "vector");
+    switch (which) {
+      case VIC_VECTOR_GYRO_BIAS: copy_row_major(r.gyro_bias, vector); return;
+      case VIC_VECTOR_ACCEL_BIAS: copy_row_major(r.accel_bias, vector); return;
+      case VIC_VECTOR_GRAVITY_TARGET: copy_row_major(r.gravity_target, vector); return;
+    }
+    throw_invalid_argument(fn, "unknown result vector " + std::to_string(static_cast<int>(which)));
+  });
+}
+
+vic_status vic_result_residuals(const vic_result* result, double* reprojection_rms_px, double* normalized_cost) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    if (reprojection_rms_px != nullptr) *reprojection_rms_px = r.reprojection_rms_px;
+    if (normalized_cost != nullptr) *normalized_cost = r.normalized_cost;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,157 @@
+#include "detect/pose_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+
+#include "math/so3.hpp"
+
+namespace vic {
+namespace {
+
+// Homography in bearing space from target-plane points (DLT, Hartley normalisation of the target
+// coordinates), decomposed into a rotation and a translation.
+bool initial_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_T,
+                  const std::vector<Eigen::Vector2d>& uv, PlanePose* pose) {
+  const size_t n = p_T.size();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& p : p_T) mean += p.head<2>();
+  mean /= static_cast<double>(n);
+  double spread = 0.0;
+  for (const Eigen::Vector3d& p : p_T) spread += (p.head<2>() - mean).norm();
+  spread /= static_cast<double>(n);
+  if (!(spread > 0.0)) return false;
+  const double scale = std::sqrt(2.0) / spread;
+
+  Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d b;
+    if (!camera.unproject(uv[i], &b)) return false;
+    const Eigen::Vector3d q((p_T[i].x() - mean.x()) * scale, (p_T[i].y() - mean.y()) * scale, 1.0);
+    // Rows of b x (H q) = 0 in h = (row 0, row 1, row 2 of H).
+    Eigen::Matrix<double, 3, 9> A = Eigen::Matrix<double, 3, 9>::Zero();
+    A.block<1, 3>(0, 3) = -b.z() * q.transpose();
+    A.block<1, 3>(0, 6) = b.y() * q.transpose();
+    A.block<1, 3>(1, 0) = b.z() * q.transpose();
+    A.block<1, 3>(1, 6) = -b.x() * q.transpose();
+    A.block<1, 3>(2, 0) = -b.y() * q.transpose();
+    A.block<1, 3>(2, 3) = b.x() * q.transpose();
+    AtA += A.transpose() * A;
+  }
+  Eigen::JacobiSVD<Eigen::Matrix<double, 9, 9>> svd(AtA, Eigen::ComputeFullV);
+  const Eigen::Matrix<double, 9, 1> h = svd.matrixV().col(8);
+  Eigen::Matrix3d Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  // Undo the normalisation: q = N (x, y, 1).
+  Eigen::Matrix3d N;
+  N << scale, 0.0, -scale * mean.x(), 0.0, scale, -scale * mean.y(), 0.0, 0.0, 1.0;
+  Eigen::Matrix3d H = Hn * N;
+  const double norm = 0.5 * (H.col(0).norm() + H.col(1).norm());
+  if (!(norm > 0.0)) return false;
+  H /= norm;
+  // In front of the camera: the points' rays and H (x, y, 1) point the same way.
+  Eigen::Vector3d b0;
+  camera.unproject(uv[0], &b0);
+  if (b0.dot(H * Eigen::Vector3d(p_T[0].x(), p_T[0].y(), 1.0)) < 0.0) H = -H;
+  Eigen::Matrix3d R;
+  R.col(0) = H.col(0);
+  R.col(1) = H.col(1);
+  R.col(2) = H.col(0).cross(H.col(1));
+  Eigen::JacobiSVD<Eigen::Matrix3d> rsvd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (rsvd.matrixU() * rsvd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  pose->R_cam_target = rsvd.matrixU() * D * rsvd.matrixV().transpose();
+  pose->t_cam_target = H.col(2);
+  return pose->R_cam_target.allFinite() && pose->t_cam_target.allFinite();
+}
+
+// Reprojection residuals at a pose (infinity where a point does not project).
+void residuals(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_T,
+               const std::vector<Eigen::Vector2d>& uv, const PlanePose& pose,
+               std::vector<double>* out) {
+  out->resize(p_T.size());
+  for (size_t i = 0; i < p_T.size(); ++i) {
+    Eigen::Vector2d proj;
+    const Eigen::Vector3d p_C = pose.R_cam_target * p_T[i] + pose.t_cam_target;
+    (*out)[i] = camera.project(p_C, &proj) ? (proj - uv[i]).norm()
+                                           : std::numeric_limits<double>::infinity();
+  }
+}
+
+}  // namespace
+
+bool fit_plane_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_T,
+                    const std::vector<Eigen::Vector2d>& uv, double huber_px, PlanePose* pose,
+                    std::vector<double>* residuals_px) {
+  const size_t n = p_T.size();
+  if (n < 4 || uv.size() != n) return false;
+  PlanePose x;
+  if (!initial_pose(camera, p_T, uv, &x)) return false;
+
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix26d = Eigen::Matrix<double, 2, 6>;
+  constexpr int kMaxIterations = 30;
+  double lambda = 1e-6;  // Levenberg-Marquardt damping, relative to the diagonal
+  auto cost_at = [&](const PlanePose& at, double* cost) {
+    *cost = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      Eigen::Vector2d proj;
+      if (!camera.project(at.R_cam_target * p_T[i] + at.t_cam_target, &proj)) return false;
+      const double r = (proj - uv[i]).norm();
+      *cost += r <= huber_px ? 0.5 * r * r : huber_px * (r - 0.5 * huber_px);  // Huber
+    }
+    return true;
+  };
+  double cost;
+  if (!cost_at(x, &cost)) return false;
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    Matrix6d JtWJ = Matrix6d::Zero();
+    Vector6d JtWe = Vector6d::Zero();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d Rp = x.R_cam_target * p_T[i];
+      Eigen::Vector2d proj;
+      Matrix23d d_uv_d_pC;
+      if (!camera.project(Rp + x.t_cam_target, &proj, &d_uv_d_pC)) return false;
+      const Eigen::Vector2d e = proj - uv[i];
+      const double r = e.norm();
+      const double w = r <= huber_px ? 1.0 : huber_px / r;  // IRLS weight of the Huber loss
+      Matrix26d J;
+      J.leftCols<3>() = -d_uv_d_pC * skew(Rp);
+      J.rightCols<3>() = d_uv_d_pC;
+      JtWJ.noalias() += w * J.transpose() * J;
+      JtWe.noalias() += w * J.transpose() * e;
+    }
+    bool improved = false;
+    for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
+      Matrix6d A = JtWJ;
+      A.diagonal() *= 1.0 + lambda;
+      const Vector6d step = A.ldlt().solve(-JtWe);
+      if (!step.allFinite()) return false;
+      PlanePose candidate;
+      candidate.R_cam_target = Exp(step.head<3>()) * x.R_cam_target;
+      candidate.t_cam_target = x.t_cam_target + step.tail<3>();
+      double candidate_cost;
+      if (cost_at(candidate, &candidate_cost) && candidate_cost <= cost) {
+        const bool converged = cost - candidate_cost <= 1e-12 * (1.0 + cost) ||
+                               step.norm() < 1e-10 * (1.0 + x.t_cam_target.norm());
+        x = candidate;
+        cost = candidate_cost;
+        lambda = std::max(lambda * 0.1, 1e-9);
+        improved = true;
+        if (converged) iteration = kMaxIterations;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) break;  // no step lowers the cost: at the minimum (to machine precision)
+  }
+  *pose = x;
+  residuals(camera, p_T, uv, x, residuals_px);
+  return true;
+}
+
+}  // namespace vic

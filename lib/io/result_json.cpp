@@ -1,0 +1,242 @@
+#include "io/result_json.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "io/number_format.hpp"
+#include "vic/vic_version.h"
+
+namespace vic {
+namespace {
+
+using nlohmann::json;
+
+template <int R, int C>
+json matrix_json(const Eigen::Matrix<double, R, C>& m) {
+  json rows = json::array();
+  for (int r = 0; r < R; ++r) {
+    json row = json::array();
+    for (int c = 0; c < C; ++c) row.push_back(m(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+std::string version_string() {
+  return std::to_string(VIC_VERSION_MAJOR) + "." + std::to_string(VIC_VERSION_MINOR) + "." +
+         std::to_string(VIC_VERSION_PATCH);
+}
+
+// A sequence of numbers on one line ([1, 2, 3]); other sequences and mappings as blocks.
+bool is_flat_number_array(const json& j) {
+  if (!j.is_array()) return false;
+  for (const json& e : j) {
+    if (!e.is_number()) return false;
+  }
+  return true;
+}
+
+void emit_yaml(YAML::Emitter& out, const json& j) {
+  switch (j.type()) {
+    case json::value_t::object:
+      out << YAML::BeginMap;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        out << YAML::Key << it.key() << YAML::Value;
+        emit_yaml(out, it.value());
+      }
+      out << YAML::EndMap;
+      break;
+    case json::value_t::array:
+      if (is_flat_number_array(j)) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const json& e : j) emit_yaml(out, e);
+      out << YAML::EndSeq;
+      break;
+    case json::value_t::number_float:
+      out << format_yaml_double(j.get<double>());
+      break;
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+      out << j.dump();
+      break;
+    case json::value_t::boolean:
+      out << j.get<bool>();
+      break;
+    case json::value_t::string:
+      out << j.get<std::string>();
+      break;
+    default:
+      out << YAML::Null;
+      break;
+  }
+}
+
+// Reads result JSON with a dotted path for each message.
+class Reader {
+ public:
+  explicit Reader(const std::string& file) : file_(file) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& reason) const {
+    throw_bad_input(file_, 0, (where.empty() ? "" : where + ": ") + reason);
+  }
+  const json& key(const json& object, const std::string& where, const char* name) const {
+    if (!object.is_object()) fail(where, "expected an object");
+    const auto it = object.find(name);
+    if (it == object.end()) fail(where, std::string("missing key '") + name + "'");
+    return *it;
+  }
+  static std::string join(const std::string& where, const char* name) {
+    return where.empty() ? name : where + "." + name;
+  }
+  double number(const json& object, const std::string& where, const char* name) const {
+    const json& value = key(object, where, name);
+    if (!value.is_number()) fail(join(where, name), "expected a number, got " + value.dump());
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(join(where, name), "not finite");
+    return x;
+  }
+  double non_negative(const json& object, const std::string& where, const char* name) const {
+    const double x = number(object, where, name);
+    if (x < 0.0) fail(join(where, name), "must be >= 0, got " + format_double(x));
+    return x;
+  }
+  std::string text(const json& object, const std::string& where, const char* name) const {
+    const json& value = key(object, where, name);
+    if (!value.is_string()) fail(join(where, name), "expected a string, got " + value.dump());
+    return value.get<std::string>();
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> matrix(const json& object, const std::string& where, const char* name) const {
+    const json& value = key(object, where, name);
+    const std::string path = join(where, name);
+    const std::string shape = std::to_string(R) + "x" + std::to_string(C);
+    if (!value.is_array() || value.size() != R) fail(path, "expected a " + shape + " array of rows");
+    Eigen::Matrix<double, R, C> m;
+    for (int r = 0; r < R; ++r) {
+      const json& row = value[r];
+      if (!row.is_array() || row.size() != C) fail(path, "expected a " + shape + " array of rows");
+      for (int c = 0; c < C; ++c) {
+        if (!row[c].is_number() || !std::isfinite(row[c].get<double>())) {
+          fail(path, "row " + std::to_string(r) + " has a non-number or non-finite entry");
+        }
+        m(r, c) = row[c].get<double>();
+      }
+    }
+    return m;
+  }
+  Eigen::Vector3d vector3(const json& object, const std::string& where, const char* name, bool non_negative) const {
+    const json& value = key(object, where, name);
+    const std::string path = join(where, name);
+    if (!value.is_array() || value.size() != 3) fail(path, "expected an array of 3 numbers");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) {
+      if (!value[i].is_number() || !std::isfinite(value[i].get<double>())) fail(path, "expected 3 finite numbers");
+      v[i] = value[i].get<double>();
+      if (non_negative && v[i] < 0.0) fail(path, "must be >= 0");
+    }
+    return v;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+json result_to_json(const CalibrationResult& r) {
+  const char* model_name = imu_model_name(r.imu_model);
+  if (model_name == nullptr) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "result_to_json: unknown IMU model " + std::to_string(r.imu_model));
+  }
+  json cameras = json::array();
+  for (const CameraCalibration& c : r.cameras) {
+    cameras.push_back({{"name", c.name},
+                       {"T_cam_imu", matrix_json(c.T_cam_imu)},
+                       {"timeshift_cam_imu", c.timeshift_cam_imu},
+                       {"line_delay", c.line_delay ? json(*c.line_delay) : json(nullptr)},
+                       {"sigma_rotation_rad", vector_json(c.sigma_rotation_rad)},
+                       {"sigma_translation_m", vector_json(c.sigma_translation_m)},
+                       {"sigma_timeshift_s", c.sigma_timeshift_s}});
+  }
+  return {{"vic_version", version_string()},
+          {"backend", r.backend},
+          {"imu_model", model_name},
+          {"converged", r.converged},
+          {"iterations", r.iterations},
+          {"runtime_s", r.runtime_s},
+          {"cameras", std::move(cameras)},
+          {"imu",
+           {{"gyro_scale_misalignment", matrix_json(r.imu.S_g)},
+            {"gyro_g_sensitivity", matrix_json(r.imu.T_g)},
+            {"accel_scale_misalignment", matrix_json(r.imu.S_a)},
+            {"gyro_bias", vector_json(r.gyro_bias)},
+            {"accel_bias", vector_json(r.accel_bias)}}},
+          {"gravity_target", vector_json(r.gravity_target)},
+          {"residuals", {{"reprojection_rms_px", r.reprojection_rms_px}, {"normalized_cost", r.normalized_cost}}}};
+}
+
+std::string result_to_yaml(const CalibrationResult& r) {
+  YAML::Emitter out;
+  emit_yaml(out, result_to_json(r));
+  return std::string(out.c_str()) + "\n";
+}
+
+CalibrationResult result_from_json(const json& j, const std::string& file) {
+  const Reader in(file);
+  if (!j.is_object()) in.fail("", "expected a JSON object");
+  CalibrationResult r;
+  in.text(j, "", "vic_version");
+  r.backend = in.text(j, "", "backend");
+  const std::string model = in.text(j, "", "imu_model");
+  if (!imu_model_from_name(model, &r.imu_model)) in.fail("imu_model", "unknown IMU model '" + model + "'");
+  const json& converged = in.key(j, "", "converged");
+  if (!converged.is_boolean()) in.fail("converged", "expected true or false, got " + converged.dump());
+  r.converged = converged.get<bool>();
+  const json& iterations = in.key(j, "", "iterations");
+  if (!iterations.is_number_integer() || iterations.get<int64_t>() < 0 || iterations.get<int64_t>() > INT32_MAX) {
+    in.fail("iterations", "expected a non-negative integer, got " + iterations.dump());
+  }
+  r.iterations = iterations.get<int>();
+  r.runtime_s = in.non_negative(j, "", "runtime_s");
+
+  const json& cameras = in.key(j, "", "cameras");
+  if (!cameras.is_array()) in.fail("cameras", "expected an array");
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string where = "cameras[" + std::to_string(i) + "]";
+    const json& cj = cameras[i];
+    CameraCalibration c;
+    c.name = in.text(cj, where, "name");
+    c.T_cam_imu = in.matrix<4, 4>(cj, where, "T_cam_imu");
+    const Eigen::Matrix3d R = c.T_cam_imu.topLeftCorner<3, 3>();
+    if (c.T_cam_imu.row(3) != Eigen::RowVector4d(0, 0, 0, 1) ||
+        (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0.0) {
+      in.fail(where + ".T_cam_imu",
+              "not a rigid transform (rotation block not orthonormal or last row not [0, 0, 0, 1])");
+    }
+    c.timeshift_cam_imu = in.number(cj, where, "timeshift_cam_imu");
+    if (!in.key(cj, where, "line_delay").is_null()) c.line_delay = in.number(cj, where, "line_delay");
+    c.sigma_rotation_rad = in.vector3(cj, where, "sigma_rotation_rad", true);
+    c.sigma_translation_m = in.vector3(cj, where, "sigma_translation_m", true);
+    c.sigma_timeshift_s = in.non_negative(cj, where, "sigma_timeshift_s");
+    r.cameras.push_back(std::move(c));
+  }
+
+  const json& imu = in.key(j, "", "imu");
+  r.imu.S_g = in.matrix<3, 3>(imu, "imu", "gyro_scale_misalignment");
+  r.imu.T_g = in.matrix<3, 3>(imu, "imu", "gyro_g_sensitivity");
+  r.imu.S_a = in.matrix<3, 3>(imu, "imu", "accel_scale_misalignment");
+  r.gyro_bias = in.vector3(imu, "imu", "gyro_bias", false);
+  r.accel_bias = in.vector3(imu, "imu", "accel_bias", false);
+  r.gravity_target = in.vector3(j, "", "gravity_target", false);
+  const json& residuals = in.key(j, "", "residuals");
+  r.reprojection_rms_px = in.non_negative(residuals, "residuals", "reprojection_rms_px");
+  r.normalized_cost = in.non_negative(residuals, "residuals", "normalized_cost");
+  return r;
+}
+
+}  // namespace vic

@@ -1,0 +1,87 @@
+# cmake -P script of the consumer test (see CMakeLists.txt for the variables it is given).
+cmake_minimum_required(VERSION 3.25)
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT result EQUAL 0)
+    string(REPLACE ";" " " command "${ARGN}")
+    message(FATAL_ERROR "failed (${result}): ${command}\n${out}\n${err}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+set(prefix "${WORK_DIR}/prefix")
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+
+# 1. Install the build tree.
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+file(GLOB_RECURSE libs "${prefix}/*/libvic.so")
+list(LENGTH libs n_libs)
+if(NOT n_libs EQUAL 1)
+  message(FATAL_ERROR "expected one installed libvic.so, found: ${libs}")
+endif()
+get_filename_component(libdir "${libs}" DIRECTORY)
+foreach(header vic.h vic.hpp vic_version.h)
+  if(NOT EXISTS "${prefix}/include/vic/${header}")
+    message(FATAL_ERROR "${prefix}/include/vic/${header} was not installed")
+  endif()
+endforeach()
+
+# 2. SONAME = ABI major.
+run(${READELF} -d "${libs}")
+if(NOT run_output MATCHES "Library soname: \\[libvic\\.so\\.${SOVERSION}\\]")
+  message(FATAL_ERROR "SONAME is not libvic.so.${SOVERSION}:\n${run_output}")
+endif()
+
+# 3. Only vic_* symbols are exported (plus the version node VIC_<major> the version script defines).
+run(${NM} -D --defined-only "${libs}")
+string(REPLACE "\n" ";" lines "${run_output}")
+set(n_exported 0)
+foreach(line IN LISTS lines)
+  if(line STREQUAL "")
+    continue()
+  endif()
+  if(NOT line MATCHES "^[0-9a-fA-F]* *([A-Za-z]) ([^ ]+)$")
+    message(FATAL_ERROR "unexpected nm line: '${line}'")
+  endif()
+  set(type "${CMAKE_MATCH_1}")
+  set(name "${CMAKE_MATCH_2}")
+  string(REGEX REPLACE "@.*" "" name "${name}")
+  if(type STREQUAL "A" AND name STREQUAL "VIC_${SOVERSION}")
+    continue()
+  endif()
+  if(NOT name MATCHES "^vic_")
+    message(FATAL_ERROR "libvic exports a symbol outside the C ABI: '${line}'")
+  endif()
+  math(EXPR n_exported "${n_exported} + 1")
+endforeach()
+if(n_exported LESS 10)
+  message(FATAL_ERROR "libvic exports only ${n_exported} vic_* symbols:\n${run_output}")
+endif()
+message(STATUS "libvic.so.${SOVERSION}: ${n_exported} exported vic_* symbols")
+
+# 4. A CMake consumer: find_package(vic 0 CONFIG REQUIRED), vic::vic.
+run(${CMAKE_COMMAND} -S "${PROJECT_DIR}" -B "${WORK_DIR}/cmake_build" -G "${GENERATOR}"
+    -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/cmake_build")
+run("${WORK_DIR}/cmake_build/vic_consumer")
+message(STATUS "find_package consumer: ${run_output}")
+
+# 5. A pkg-config consumer: cc main.c $(pkg-config --cflags --libs vic).
+set(ENV{PKG_CONFIG_PATH} "${libdir}/pkgconfig")
+run(${PKG_CONFIG} --variable=includedir vic)
+string(STRIP "${run_output}" includedir)
+get_filename_component(includedir_real "${includedir}" REALPATH)
+get_filename_component(prefix_include_real "${prefix}/include" REALPATH)
+if(NOT includedir_real STREQUAL prefix_include_real)
+  message(FATAL_ERROR "vic.pc installed under ${prefix} points to includedir '${includedir}': "
+                      "the .pc file does not follow the install prefix")
+endif()
+run(${PKG_CONFIG} --cflags --libs vic)
+string(STRIP "${run_output}" flags)
+separate_arguments(flags UNIX_COMMAND "${flags}")
+run(${C_COMPILER} -std=c99 -Wall -Wextra -pedantic -Werror "${PROJECT_DIR}/main.c" ${flags}
+    "-Wl,-rpath,${libdir}" -o "${WORK_DIR}/vic_consumer_pc")
+run("${WORK_DIR}/vic_consumer_pc")
+message(STATUS "pkg-config consumer: ${run_output}")
