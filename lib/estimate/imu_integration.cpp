@@ -79,13 +79,38 @@ void sg_entry(int i, int* row, int* col) {
 
 ImuIntegrator::ImuIntegrator(const std::vector<ImuSample>& samples, int64_t t0_ns, const ImuNoise& noise)
     : noise_(noise) {
-  t_.reserve(samples.size());
-  gyro_.reserve(samples.size());
-  accel_.reserve(samples.size());
-  for (const ImuSample& s : samples) {
-    t_.push_back(1e-9 * static_cast<double>(s.t_ns - t0_ns));
-    gyro_.push_back(s.gyro);
-    accel_.push_back(s.accel);
+  const int n = static_cast<int>(samples.size());
+  std::vector<double> ts(n);
+  for (int i = 0; i < n; ++i) ts[i] = 1e-9 * static_cast<double>(samples[i].t_ns - t0_ns);
+  t_.reserve(2 * n);
+  gyro_.reserve(2 * n);
+  accel_.reserve(2 * n);
+  for (int i = 0; i < n; ++i) {
+    t_.push_back(ts[i]);
+    gyro_.push_back(samples[i].gyro);
+    accel_.push_back(samples[i].accel);
+    if (i + 1 == n) break;
+    // The node in the middle of [t_i, t_i+1]: Lagrange polynomial through the nearest samples.
+    const double tm = 0.5 * (ts[i] + ts[i + 1]);
+    int lo = std::max(i - 1, 0), hi = std::min(i + 2, n - 1);
+    const double h = ts[i + 1] - ts[i];
+    if ((lo < i && ts[i] - ts[lo] > 2.0 * h) || (lo < i && 2.0 * (ts[i] - ts[lo]) < h) ||
+        (hi > i + 1 && ts[hi] - ts[i + 1] > 2.0 * h) || (hi > i + 1 && 2.0 * (ts[hi] - ts[i + 1]) < h)) {
+      lo = i;
+      hi = i + 1;  // uneven spacing: the average
+    }
+    Eigen::Vector3d g = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+    for (int j = lo; j <= hi; ++j) {
+      double w = 1.0;
+      for (int m = lo; m <= hi; ++m) {
+        if (m != j) w *= (tm - ts[m]) / (ts[j] - ts[m]);
+      }
+      g += w * samples[j].gyro;
+      a += w * samples[j].accel;
+    }
+    t_.push_back(tm);
+    gyro_.push_back(g);
+    accel_.push_back(a);
   }
 }
 

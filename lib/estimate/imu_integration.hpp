@@ -9,9 +9,15 @@
 // IMU model (conventions, Nikolic 2016 eq. 10), inverted for the body rates:
 //   a_B = S_a^-1 (a~ - b_a),   w_B = S_g^-1 (w~ - T_g a_B - b_g).
 // Measurements are stamped on the IMU clock; the interval [t_a, t_b] is given on that clock (the
-// camera stamps plus timeshift_cam_imu). Nodes are t_a, the samples strictly inside (t_a, t_b), and
-// t_b; at t_a and t_b the samples are linearly interpolated (Nikolic 2016 Sec. IV-C-3). One step
-// over [t_i, t_i+1] (h = t_i+1 - t_i) is the trapezoidal (mid-point) rule:
+// camera stamps plus timeshift_cam_imu). The samples are refined once, at construction: in the middle
+// of each pair of neighbouring samples a node whose value is the cubic through the four nearest
+// samples (Lagrange, at their actual times; the quadratic through three at either end; the plain
+// average where neighbouring spacings differ by more than 2x). Interpolating to O(h^4) this halves
+// the steps of the scheme below, which cuts its O(h^2) discretisation error by 4 for twice the work
+// (Nikolic 2016: "higher order methods may be used"). Nodes are t_a, the refined samples strictly
+// inside (t_a, t_b), and t_b; at t_a and t_b the refined samples are linearly interpolated
+// (Nikolic 2016 Sec. IV-C-3). One step over [t_i, t_i+1] (h = t_i+1 - t_i) is the trapezoidal
+// (mid-point) rule:
 //   R' = R Exp(h (w_i + w_i+1) / 2),    f_i = R a_i,  f_i+1 = R' a_i+1,
 //   v' = v + h (f_i + f_i+1) / 2 + h g_T,
 //   p' = p + h v + h^2 (f_i + f_i+1) / 4 + h^2 g_T / 2.
@@ -74,6 +80,7 @@ class ImuIntegrator {
 
   double t_first() const { return t_.front(); }
   double t_last() const { return t_.back(); }
+  // The refined samples (2 n - 1 for n measured ones).
   int num_samples() const { return static_cast<int>(t_.size()); }
   double time(int i) const { return t_[i]; }
   const Eigen::Vector3d& gyro(int i) const { return gyro_[i]; }

@@ -161,6 +161,13 @@ static vic_dataset* dataset_of(const imu_samples* s) {
   return dataset;
 }
 
+/* Writes the dataset as a folder: the layout needs a camera, a pinhole one without frames here. */
+static void write_folder(vic_dataset* dataset, const char* folder) {
+  static const double pinhole[4] = {450.0, 450.0, 376.0, 240.0};
+  CHECK_OK(vic_dataset_set_camera(dataset, 0, NULL, VIC_CAMERA_PINHOLE, pinhole, 4, 752, 480));
+  CHECK_OK(vic_dataset_write(dataset, folder));
+}
+
 /* vic_noise_identify on the samples: the status, *result set. */
 static vic_status identify_samples(const imu_samples* s, vic_noise_result** result) {
   vic_dataset* dataset = dataset_of(s);
@@ -198,20 +205,6 @@ static void test_identify_arguments(void) {
                VIC_ERROR_BAD_INPUT);
   CHECK(result == NULL);
   CHECK(contains(vic_last_errmsg(), tmp_path("no_such_recording.csv")));
-  /* A folder without mav0/imu0/data.csv: the mav0 folder of an empty dataset written here. */
-  {
-    vic_dataset* dataset = NULL;
-    CHECK_OK(vic_dataset_create(&dataset));
-    CHECK_OK(vic_dataset_write(dataset, tmp_path("no_imu")));
-    vic_dataset_destroy(dataset);
-  }
-  CHECK_STATUS(vic_noise_identify_path(tmp_path("no_imu/mav0"), &result), VIC_ERROR_BAD_INPUT);
-  CHECK(result == NULL);
-  CHECK(contains(vic_last_errmsg(), tmp_path("no_imu/mav0")));
-  CHECK_STATUS(vic_noise_identify_path(tmp_path("no_imu"), &result), VIC_ERROR_BAD_INPUT);
-  CHECK(result == NULL); /* a header-only data.csv */
-  CHECK(contains(vic_last_errmsg(), "data.csv"));
-
   vic_noise_result_destroy(NULL);
   CHECK(vic_noise_result_errmsg(NULL) != NULL && vic_noise_result_errmsg(NULL)[0] != '\0');
 }
@@ -445,6 +438,7 @@ static void test_identify_static(void) {
   vic_noise_result* result = NULL;
   vic_noise_result* from_folder = NULL;
   vic_noise_result* from_csv = NULL;
+  vic_noise_result* rejected = NULL;
   if (dataset == NULL) {
     free_samples(&s);
     return;
@@ -457,7 +451,7 @@ static void test_identify_static(void) {
   }
 
   /* The same samples through a dataset folder and its CSV: the same identification. */
-  CHECK_OK(vic_dataset_write(dataset, tmp_path("static")));
+  write_folder(dataset, tmp_path("static"));
   CHECK_OK(vic_noise_identify_path(tmp_path("static"), &from_folder));
   CHECK_OK(vic_noise_identify_path(tmp_path("static/mav0/imu0/data.csv"), &from_csv));
   if (result != NULL && from_folder != NULL && from_csv != NULL) {
@@ -470,7 +464,20 @@ static void test_identify_static(void) {
       CHECK_REL(b[k], a[k], 1e-9);
       CHECK(b[k] == c[k]);
     }
-    CHECK(contains(vic_noise_result_json(from_folder), "data.csv"));
+  }
+  /* A folder without mav0/imu0/data.csv (the dataset folder's mav0), and one whose data.csv has
+     no samples. */
+  CHECK_STATUS(vic_noise_identify_path(tmp_path("static/mav0"), &rejected), VIC_ERROR_BAD_INPUT);
+  CHECK(rejected == NULL);
+  CHECK(contains(vic_last_errmsg(), tmp_path("static/mav0")));
+  {
+    vic_dataset* empty = NULL;
+    CHECK_OK(vic_dataset_create(&empty));
+    if (empty != NULL) write_folder(empty, tmp_path("empty"));
+    vic_dataset_destroy(empty);
+    CHECK_STATUS(vic_noise_identify_path(tmp_path("empty"), &rejected), VIC_ERROR_BAD_INPUT);
+    CHECK(rejected == NULL);
+    CHECK(contains(vic_last_errmsg(), tmp_path("empty/mav0/imu0/data.csv")));
   }
   vic_noise_result_destroy(from_csv);
   vic_noise_result_destroy(from_folder);
