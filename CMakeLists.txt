@@ -34,7 +34,8 @@ include(GNUInstallDirs)
 include(VicDependencies)
 
 if(VIC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 keeps Eigen-heavy tests fast enough under the sanitizers; asserts stay on (no NDEBUG).
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

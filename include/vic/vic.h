@@ -504,23 +504,26 @@ typedef enum vic_detect_count {
   VIC_DETECT_REJECTED_FRAMES = 3,  /* target found but rejected: too little of it, or inconsistent */
   VIC_DETECT_DROPPED_POINTS = 4,   /* points found but dropped by the checks */
   VIC_DETECT_BLANK_IMAGES = 5,     /* images of a single grey level (all black, ...) */
-  VIC_DETECT_KEPT = 6              /* 1: corners.csv existed and was kept (redetect == 0) */
+  VIC_DETECT_KEPT = 6              /* 1: the camera's corners were kept (redetect == 0) */
 } vic_detect_count;
 #define VIC_DETECT_NUM_COUNTS 7
 /* VIC_DETECT_NUM_COUNTS of the library actually loaded. */
 VIC_EXPORT size_t vic_detect_num_counts(void);
 
 /* Detects the target in every image of camera `camera` of a dataset loaded from a folder (the
- * images mav0/camN/data.csv names, in mav0/camN/data/), replaces the camera's frames with the
- * detections and writes them to mav0/camN/corners.csv atomically. When that file exists and
- * redetect is 0, its corners are kept: nothing is detected or written. Frames run in parallel on
- * `threads` threads (0: one per core); the result does not depend on their number. counts, when
+ * images its mav0/camN/data.csv names, in mav0/camN/data/) and replaces the camera's frames with
+ * the detections; when corners_csv is not NULL they are also written to that file atomically (`vic
+ * detect` gives mav0/camN/corners.csv). When the camera has frames already (its corners.csv was
+ * loaded) and redetect is 0, they are kept: nothing is detected or written. Frames run in parallel
+ * on `threads` threads (0: one per core); the result does not depend on their number. counts, when
  * not NULL, receives the first min(n_counts, VIC_DETECT_NUM_COUNTS) counts of vic_detect_count.
- * Errors: VIC_ERROR_BAD_INPUT "FILE: reason" for the first image (in data.csv's order) that is
- * missing, unreadable or not of the camera's resolution (nothing is written then), for a dataset
- * without target or a camera without images; VIC_ERROR_IO when corners.csv cannot be written. */
+ * Errors (the dataset then unchanged, nothing written): VIC_ERROR_BAD_INPUT "FILE: reason" for the
+ * first image in data.csv's order that is missing, unreadable or not of the camera's resolution,
+ * for a dataset without target or a camera without images; VIC_ERROR_IO when corners_csv cannot be
+ * written. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_detect_dataset(vic_dataset* dataset, size_t camera,
-                                                       int redetect, int threads, size_t n_counts,
+                                                       int redetect, int threads,
+                                                       const char* corners_csv, size_t n_counts,
                                                        size_t* counts);
 
 #ifdef __cplusplus

@@ -1,7 +1,6 @@
 // Target detection (vic.h "Target detection"): one image buffer, or a dataset's images to
 // corners.csv (lib/detect).
 #include <algorithm>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -83,34 +82,32 @@ vic_status vic_detect_image(const vic_dataset* dataset, size_t camera, const uin
 }
 
 vic_status vic_detect_dataset(vic_dataset* dataset, size_t camera, int redetect, int threads,
-                              size_t n_counts, size_t* counts) {
+                              const char* corners_csv, size_t n_counts, size_t* counts) {
   return guard(slot_of(dataset), __func__, [&](const char* fn) {
     require_non_null(fn, dataset, "dataset");
     if (n_counts > 0) require_non_null(fn, counts, "counts");
     if (threads < 0) throw_invalid_argument(fn, "threads is negative");
+    if (corners_csv != nullptr && corners_csv[0] == '\0') throw_invalid_argument(fn, "corners_csv is empty");
     vic::Dataset& data = dataset->dataset;
     camera_with_target(fn, data, camera);
     vic::CameraStream& stream = data.cameras[camera];
-    if (stream.folder.empty()) {
-      throw vic::Error(VIC_ERROR_BAD_INPUT, std::string(fn) + ": " + stream.name +
-                                                " was not loaded from a folder (no images)");
-    }
     size_t values[VIC_DETECT_NUM_COUNTS] = {};
-    const std::string corners_path = (std::filesystem::path(stream.folder) / "corners.csv").string();
-    std::error_code ec;
-    if (!redetect && std::filesystem::exists(corners_path, ec)) {
+    if (!redetect && !stream.frames.empty()) {
       values[VIC_DETECT_IMAGES] = stream.images.size();
       values[VIC_DETECT_FRAMES] = stream.frames.size();
       for (const vic::Frame& frame : stream.frames) values[VIC_DETECT_CORNERS] += frame.observations.size();
       values[VIC_DETECT_KEPT] = 1;
     } else {
       std::vector<vic::Frame> previous = stream.frames;
-      const vic::CameraDetectionStats stats = vic::detect_camera(&data, camera, vic::DetectOptions(), threads);
-      try {
-        vic::write_corners_csv(stream, &data.target, corners_path);
-      } catch (...) {
-        stream.frames = std::move(previous);  // the dataset stays as it was
-        throw;
+      const vic::CameraDetectionStats stats =
+          vic::detect_camera(&data, camera, vic::DetectOptions(), threads);  // "FILE: reason" errors
+      if (corners_csv != nullptr) {
+        try {
+          vic::write_corners_csv(stream, &data.target, corners_csv);
+        } catch (...) {
+          stream.frames = std::move(previous);  // the dataset stays as it was
+          throw;
+        }
       }
       values[VIC_DETECT_IMAGES] = stats.images;
       values[VIC_DETECT_FRAMES] = stats.frames;

@@ -47,11 +47,6 @@ AprilGridDetector::AprilGridDetector(const Target& target, std::shared_ptr<const
 
 AprilGridDetector::~AprilGridDetector() { apriltag_detector_destroy(detector_); }
 
-bool AprilGridDetector::project(const PlanePose& pose, const Eigen::Vector3d& p_T,
-                                Eigen::Vector2d* uv) const {
-  return camera_->project(pose.R_cam_target * p_T + pose.t_cam_target, uv);
-}
-
 JunctionWindow AprilGridDetector::junction_window(const Eigen::Vector2d& corner,
                                                  const Eigen::Vector2d& prev,
                                                  const Eigen::Vector2d& next) const {
@@ -89,10 +84,12 @@ void AprilGridDetector::add_seeds(const cv::Mat& gray, std::vector<Observation>*
   std::unique_ptr<zarray_t, void (*)(zarray_t*)> detections(
       apriltag_detector_detect(detector_, &image), apriltag_detections_destroy);
   if (!detections) throw std::bad_alloc();
-  if (grid_tags(detections.get()) == 0 && options_.fallback_decimate > 0.0f) {
-    detector_->quad_decimate = options_.fallback_decimate;  // a small or distant grid
-    detections.reset(apriltag_detector_detect(detector_, &image));
-    if (!detections) throw std::bad_alloc();
+  if (grid_tags(detections.get()) < options_.min_tags && options_.fallback_decimate > 0.0f) {
+    detector_->quad_decimate = options_.fallback_decimate;  // a small, distant or partly seen grid
+    std::unique_ptr<zarray_t, void (*)(zarray_t*)> second(apriltag_detector_detect(detector_, &image),
+                                                          apriltag_detections_destroy);
+    if (!second) throw std::bad_alloc();
+    if (grid_tags(second.get()) > grid_tags(detections.get())) detections = std::move(second);
   }
   zarray_t* found = detections.get();
 
@@ -131,9 +128,10 @@ void AprilGridDetector::add_seeds(const cv::Mat& gray, std::vector<Observation>*
   }
 }
 
-bool AprilGridDetector::code_matches(const cv::Mat& gray, const PlanePose& pose, int tag) const {
+bool AprilGridDetector::code_matches(const cv::Mat& gray, const TargetModel& model, int tag) const {
   const int n = family_.cells_across(), b = target_.border_bits;
   const double gap_cells = target_.tag_spacing * n;
+  const Eigen::Vector2d correction = model.correction(cell_point(tag, 0.5 * n, 0.5 * n), tag);
   Eigen::Vector2d uv;
   double value;
   // The black ring's cells and the middle of the white gaps beside the tag's sides.
@@ -142,7 +140,7 @@ bool AprilGridDetector::code_matches(const cv::Mat& gray, const PlanePose& pose,
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       if (i >= b && i < n - b && j >= b && j < n - b) continue;
-      if (project(pose, cell_point(tag, i + 0.5, j + 0.5), &uv) && sample_bilinear(gray, uv, &value)) {
+      if (model.predict(cell_point(tag, i + 0.5, j + 0.5), correction, &uv) && sample_bilinear(gray, uv, &value)) {
         ring_sum += value;
         ++ring_n;
       }
@@ -154,7 +152,7 @@ bool AprilGridDetector::code_matches(const cv::Mat& gray, const PlanePose& pose,
         cell_point(tag, -0.5 * gap_cells, along), cell_point(tag, n + 0.5 * gap_cells, along),
         cell_point(tag, along, -0.5 * gap_cells), cell_point(tag, along, n + 0.5 * gap_cells)};
     for (const Eigen::Vector3d& p : sides) {
-      if (project(pose, p, &uv) && sample_bilinear(gray, uv, &value)) {
+      if (model.predict(p, correction, &uv) && sample_bilinear(gray, uv, &value)) {
         gap_sum += value;
         ++gap_n;
       }
@@ -167,7 +165,7 @@ bool AprilGridDetector::code_matches(const cv::Mat& gray, const PlanePose& pose,
   int visible = 0, wrong = 0;
   for (int cy = 0; cy < 6; ++cy) {
     for (int cx = 0; cx < 6; ++cx) {
-      if (!project(pose, cell_point(tag, b + cx + 0.5, b + cy + 0.5), &uv) ||
+      if (!model.predict(cell_point(tag, b + cx + 0.5, b + cy + 0.5), correction, &uv) ||
           !sample_bilinear(gray, uv, &value)) {
         continue;
       }
@@ -179,25 +177,26 @@ bool AprilGridDetector::code_matches(const cv::Mat& gray, const PlanePose& pose,
   return visible >= 18 && wrong <= std::max(1, visible / 12);
 }
 
-int AprilGridDetector::add_predicted(const cv::Mat& gray, const PlanePose& pose, int tag,
+int AprilGridDetector::add_predicted(const cv::Mat& gray, const TargetModel& model, int tag,
                                      std::vector<Observation>* points,
                                      std::vector<int>* group) const {
   const std::array<int, 4> ids = target_.tag_corner_ids(tag);
   Eigen::Vector2d predicted[4];
   for (int c = 0; c < 4; ++c) {
-    if (!project(pose, target_.point(ids[c]), &predicted[c])) return 0;
+    if (!model.predict(target_.point(ids[c]), tag, &predicted[c])) return 0;
   }
   int added = 0;
   for (int c = 0; c < 4; ++c) {
     const JunctionWindow window =
         junction_window(predicted[c], predicted[(c + 3) % 4], predicted[(c + 1) % 4]);
+    const double cell_px = std::min(window.A.col(0).norm(), window.A.col(1).norm());
     Observation o;
     o.point_id = ids[c];
     o.p_T = target_.point(ids[c]);
     o.uv = predicted[c];
     if (options_.refine_corners) {
       if (!refine_xjunction(gray, window, &o.uv)) continue;
-      if ((o.uv - predicted[c]).lpNorm<Eigen::Infinity>() > kMaxPredictionError) continue;
+      if ((o.uv - predicted[c]).lpNorm<Eigen::Infinity>() > kMaxPredictionCells * cell_px) continue;
     } else if (!camera_->in_image(o.uv)) {
       continue;
     }
@@ -208,21 +207,23 @@ int AprilGridDetector::add_predicted(const cv::Mat& gray, const PlanePose& pose,
   return added;
 }
 
-bool AprilGridDetector::junction_seen(const cv::Mat& gray, const PlanePose& pose,
+bool AprilGridDetector::junction_seen(const cv::Mat& gray, const TargetModel& model,
                                       int point_id) const {
   const int r = point_id / (2 * target_.cols), c = point_id % (2 * target_.cols);
+  const int tag = (r / 2) * target_.cols + c / 2;
   // Into the tag: +x from a left corner (even c), +y from a lower corner (even r).
   const double dx = c % 2 == 0 ? 1.0 : -1.0, dy = r % 2 == 0 ? 1.0 : -1.0;
   const double S = target_.tag_size;
   const double delta = 0.5 * std::min(target_.border_bits * S / family_.cells_across(),
                                       target_.tag_spacing * S);
   const Eigen::Vector3d P = target_.point(point_id);
+  const Eigen::Vector2d correction = model.correction(P, tag);
   const Eigen::Vector3d offsets[4] = {Eigen::Vector3d(dx, dy, 0), Eigen::Vector3d(-dx, -dy, 0),
                                       Eigen::Vector3d(dx, -dy, 0), Eigen::Vector3d(-dx, dy, 0)};
   double value[4];
   for (int k = 0; k < 4; ++k) {
     Eigen::Vector2d uv;
-    if (!project(pose, P + delta * offsets[k], &uv) || !sample_bilinear(gray, uv, &value[k])) {
+    if (!model.predict(P + delta * offsets[k], correction, &uv) || !sample_bilinear(gray, uv, &value[k])) {
       return false;
     }
   }
@@ -240,14 +241,13 @@ Detection AprilGridDetector::detect(const cv::Mat& gray) {
     if (out.dropped_points > 0) out.outcome = DetectionOutcome::kTooFewTags;
     return out;  // else kNoTarget
   }
-  PlanePose pose;
-  std::vector<double> residual;
+  const double radius = kNeighbourhoodPitches * target_.tag_size * (1.0 + target_.tag_spacing);
+  TargetModel model;
   auto fail = [&]() {
     out.outcome = DetectionOutcome::kTooFewTags;
     return out;
   };
-  if (!detail::fit_and_prune(*camera_, options_, 1, &points, &group, &pose, &residual,
-                             &out.dropped_points)) {
+  if (!detail::fit_and_prune(*camera_, options_, 1, radius, &points, &group, &model, &out.dropped_points)) {
     return fail();
   }
   std::vector<uint8_t> has_tag(static_cast<size_t>(target_.num_tags()));
@@ -256,18 +256,17 @@ Detection AprilGridDetector::detect(const cv::Mat& gray) {
     for (int tag : group) has_tag[static_cast<size_t>(tag)] = 1;
     int added = 0;
     for (int tag = 0; tag < target_.num_tags(); ++tag) {
-      if (has_tag[static_cast<size_t>(tag)] || !code_matches(gray, pose, tag)) continue;
-      added += add_predicted(gray, pose, tag, &points, &group);
+      if (has_tag[static_cast<size_t>(tag)] || !code_matches(gray, model, tag)) continue;
+      added += add_predicted(gray, model, tag, &points, &group);
     }
     if (added == 0) break;
-    if (!detail::fit_and_prune(*camera_, options_, 1, &points, &group, &pose, &residual,
-                               &out.dropped_points)) {
+    if (!detail::fit_and_prune(*camera_, options_, 1, radius, &points, &group, &model, &out.dropped_points)) {
       return fail();
     }
   }
   size_t kept = 0;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (!junction_seen(gray, pose, points[i].point_id)) {
+    if (!junction_seen(gray, model, points[i].point_id)) {
       ++out.dropped_points;
       continue;
     }
@@ -277,8 +276,8 @@ Detection AprilGridDetector::detect(const cv::Mat& gray) {
   }
   points.resize(kept);
   group.resize(kept);
-  detail::check_consistency(*camera_, options_, std::move(points), std::move(group),
-                            options_.min_tags, &out);
+  detail::check_consistency(*camera_, options_, std::move(points), std::move(group), options_.min_tags,
+                            radius, &out);
   return out;
 }
 

@@ -4,21 +4,22 @@
 // grid's gap crossings interrupt (AprilTag issue #141, Kalibr issue #760): alone it finds only part
 // of an AprilGrid's tags. It provides the seeds; the grid's geometry finds the rest:
 // 1. Seeds: libapriltag finds tag36h11 tags (black border of tagBorderBits cells, tag_family.hpp)
-//    on the image decimated by quad_decimate, or by fallback_decimate when that finds none of the
-//    grid's tags (a small or distant grid). Ids outside the grid are ignored, an id seen twice is
+//    on the image decimated by quad_decimate; when that finds fewer than min_tags of the grid's tags
+//    (a small, distant or partly seen grid), also by fallback_decimate, keeping what finds more. Ids outside the grid are ignored, an id seen twice is
 //    dropped. Its corners p[0..3] (tag coordinates (-1, 1), (1, 1), (1, -1), (-1, -1): the bitmap's
 //    lower-left, lower-right, upper-right and upper-left) are points tag_corner_ids(id), moved by
 //    -1/2 px into our pixel convention.
 // 2. Each corner is an X-junction (tag, crossing square, two white gaps) refined at full resolution
 //    from the pattern around it that is the same whatever the tag's code: the gaps, the crossing
 //    square and the tag's black border (corner_refine.hpp).
-// 3. The target's pose is fitted to the points through the camera model, pruning inconsistent tags
-//    (detector.hpp). Every tag not found yet is predicted from the pose: it is accepted when the
+// 3. The target model (target_model.hpp: the pose through the camera model and the neighbours'
+//    residuals) is fitted to the points, pruning inconsistent tags (detector.hpp). Every tag not
+//    found yet is predicted from the model: it is accepted when the
 //    grey levels at its data cells' centres, thresholded midway between its black ring and the white
 //    gaps around it, match its code (at most 1 in 12 visible cells differ, half of them visible),
-//    and its corners are then refined from their predicted positions. Pose and prediction are
+//    and its corners are then refined from their predicted positions. Fit and prediction are
 //    repeated while tags are added (at most 3 times).
-// 4. Every point must look like its junction at the final pose: the two black quadrants (into the
+// 4. Every point must look like its junction where the final model puts it: the two black quadrants (into the
 //    tag and into the crossing square) darker than the two white ones (the gaps) by kMinContrast;
 //    then the consistency check of detector.hpp, a tag being a group.
 #pragma once
@@ -39,7 +40,8 @@ class AprilGridDetector : public TargetDetector {
   static constexpr double kMinContrast = 10.0;  // grey levels between a junction's quadrants
   static constexpr double kWindowGaps = 0.6;     // refinement window: of the gap's width
   static constexpr double kInteriorMargin = 0.3;  // cells kept clear of the tag's code (blur)
-  static constexpr double kMaxPredictionError = 1.5;  // px between a predicted and a found corner
+  static constexpr double kMaxPredictionCells = 1.0;  // between a predicted and a found corner
+  static constexpr double kNeighbourhoodPitches = 1.6;  // target_model.hpp's radius, in tag pitches
 
   AprilGridDetector(const Target& target, std::shared_ptr<const CameraModel> camera,
                     const DetectOptions& options);
@@ -53,15 +55,14 @@ class AprilGridDetector : public TargetDetector {
   // Step 1 and 2: libapriltag's tags, refined.
   void add_seeds(const cv::Mat& gray, std::vector<Observation>* points, std::vector<int>* group,
                  int* dropped);
-  // Step 3: whether tag's code is seen where the pose puts it.
-  bool code_matches(const cv::Mat& gray, const PlanePose& pose, int tag) const;
+  // Step 3: whether tag's code is seen where the model puts it.
+  bool code_matches(const cv::Mat& gray, const TargetModel& model, int tag) const;
   // Step 3: refines the tag's predicted corners; appends those found and returns their number.
-  int add_predicted(const cv::Mat& gray, const PlanePose& pose, int tag,
+  int add_predicted(const cv::Mat& gray, const TargetModel& model, int tag,
                     std::vector<Observation>* points, std::vector<int>* group) const;
   // Step 4: the junction test of one point.
-  bool junction_seen(const cv::Mat& gray, const PlanePose& pose, int point_id) const;
+  bool junction_seen(const cv::Mat& gray, const TargetModel& model, int point_id) const;
 
-  bool project(const PlanePose& pose, const Eigen::Vector3d& p_T, Eigen::Vector2d* uv) const;
   // Refinement window of a tag corner from the positions of the corner and of its neighbours along
   // the tag's edges (corner_refine.hpp): in tag cells, up to kWindowGaps of the gap's width, the
   // tag's code (beyond its border, less kInteriorMargin) left out.

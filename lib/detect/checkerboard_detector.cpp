@@ -157,8 +157,9 @@ Detection CheckerboardDetector::detect(const cv::Mat& gray) {
       group.push_back(o.point_id);
     }
   }
-  detail::check_consistency(*camera_, options_, std::move(points), std::move(group),
-                            (3 * R * C + 3) / 4, &out);
+  const double radius = kNeighbourhoodSquares * std::max(target_.row_spacing, target_.col_spacing);
+  detail::check_consistency(*camera_, options_, std::move(points), std::move(group), (3 * R * C + 3) / 4,
+                            radius, &out);
   return out;
 }
 

@@ -26,6 +26,7 @@ namespace vic {
 class CheckerboardDetector : public TargetDetector {
  public:
   static constexpr double kWindowSquares = 0.7;  // refinement window, in squares
+  static constexpr double kNeighbourhoodSquares = 1.6;  // target_model.hpp's radius, in squares
   CheckerboardDetector(const Target& target, std::shared_ptr<const CameraModel> camera,
                        const DetectOptions& options);
 

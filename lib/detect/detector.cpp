@@ -18,7 +18,7 @@ std::unique_ptr<TargetDetector> make_target_detector(const Target& target,
   if (options.min_tags < 1 || options.max_hamming < 0 || options.max_hamming > 2 ||
       !(options.quad_decimate >= 1.0f) ||
       !(options.fallback_decimate == 0.0f || options.fallback_decimate >= 1.0f) || !(options.max_residual_px > 0.0) ||
-      !(options.max_rms_px > 0.0) || !(options.outlier_sigmas > 0.0) ||
+      !(options.max_rms_px > 0.0) || !(options.max_pose_rms_px > 0.0) || !(options.outlier_sigmas > 0.0) ||
       !(options.min_outlier_px >= 0.0)) {
     throw Error(VIC_ERROR_BAD_INPUT,
                 "detection options: min_tags >= 1, max_hamming 0..2, decimation factors >= 1 and "
@@ -48,8 +48,8 @@ void require_image(const cv::Mat& gray, const CameraModel& camera) {
 }
 
 bool fit_and_prune(const CameraModel& camera, const DetectOptions& options, int min_groups,
-                   std::vector<Observation>* points, std::vector<int>* group, PlanePose* pose,
-                   std::vector<double>* residual_px, int* dropped) {
+                   double radius_m, std::vector<Observation>* points, std::vector<int>* group,
+                   TargetModel* model, int* dropped) {
   auto count_groups = [&]() {
     std::vector<int> g = *group;
     std::sort(g.begin(), g.end());
@@ -61,23 +61,16 @@ bool fit_and_prune(const CameraModel& camera, const DetectOptions& options, int 
     group->clear();
     return false;
   };
-  std::vector<Eigen::Vector3d> p_T;
-  std::vector<Eigen::Vector2d> uv;
   while (true) {
     if (points->size() < 4 || count_groups() < min_groups) return give_up();
-    p_T.clear();
-    uv.clear();
-    for (const Observation& o : *points) {
-      p_T.push_back(o.p_T);
-      uv.push_back(o.uv);
-    }
-    if (!fit_plane_pose(camera, p_T, uv, options.max_residual_px, pose, residual_px)) {
+    if (!model->fit(camera, *points, *group, options.max_residual_px, options.rolling_shutter, radius_m)) {
       return give_up();
     }
-    const size_t worst = static_cast<size_t>(
-        std::max_element(residual_px->begin(), residual_px->end()) - residual_px->begin());
+    const std::vector<double>& residual = model->local_residuals();
+    const size_t worst =
+        static_cast<size_t>(std::max_element(residual.begin(), residual.end()) - residual.begin());
     size_t kept = 0;
-    if ((*residual_px)[worst] > options.max_residual_px) {
+    if (residual[worst] > options.max_residual_px) {
       // A gross error: drop the worst point's whole group (a tag with a wrong id, clutter).
       const int bad = (*group)[worst];
       for (size_t i = 0; i < points->size(); ++i) {
@@ -90,12 +83,12 @@ bool fit_and_prune(const CameraModel& camera, const DetectOptions& options, int 
       // Points far above the frame's own noise (a corner next to an occlusion, a smudge): the
       // residual norm of 2D Gaussian noise of sigma per axis has median 1.1774 sigma.
       if (points->size() < kMinPointsForNoise) return true;
-      std::vector<double> sorted = *residual_px;
+      std::vector<double> sorted = residual;
       std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
       const double sigma = sorted[sorted.size() / 2] / 1.1774;
       const double threshold = std::max(options.min_outlier_px, options.outlier_sigmas * sigma);
       for (size_t i = 0; i < points->size(); ++i) {
-        if ((*residual_px)[i] > threshold) continue;
+        if (residual[i] > threshold) continue;
         (*points)[kept] = (*points)[i];
         (*group)[kept] = (*group)[i];
         ++kept;
@@ -110,20 +103,22 @@ bool fit_and_prune(const CameraModel& camera, const DetectOptions& options, int 
 
 void check_consistency(const CameraModel& camera, const DetectOptions& options,
                        std::vector<Observation> points, std::vector<int> group, int min_groups,
-                       Detection* out) {
+                       double radius_m, Detection* out) {
   out->observations.clear();
   out->rms_px = 0.0;
-  PlanePose pose;
-  std::vector<double> residual;
-  if (!fit_and_prune(camera, options, min_groups, &points, &group, &pose, &residual,
+  TargetModel model;
+  if (!fit_and_prune(camera, options, min_groups, radius_m, &points, &group, &model,
                      &out->dropped_points)) {
     out->outcome = DetectionOutcome::kTooFewTags;
     return;
   }
-  double sum_sq = 0.0;
-  for (double r : residual) sum_sq += r * r;
-  out->rms_px = std::sqrt(sum_sq / static_cast<double>(residual.size()));
-  if (out->rms_px > options.max_rms_px) {
+  auto rms = [](const std::vector<double>& r) {
+    double sum_sq = 0.0;
+    for (double v : r) sum_sq += v * v;
+    return std::sqrt(sum_sq / static_cast<double>(r.size()));
+  };
+  out->rms_px = rms(model.local_residuals());
+  if (out->rms_px > options.max_rms_px || rms(model.pose_residuals()) > options.max_pose_rms_px) {
     out->outcome = DetectionOutcome::kInconsistent;
     out->dropped_points += static_cast<int>(points.size());
     return;

@@ -3,14 +3,17 @@
 // conventions define them, and detections that disagree with a planar target seen through the
 // camera model rejected and counted.
 //
-// The consistency check (both targets): the target's pose is fitted to the detected points through
-// the camera model (pose_fit.hpp), and refitted after each of these prunings:
-//   1. gross errors: while the largest residual exceeds max_residual_px, its whole group (a tag, or
-//      a checkerboard corner) is dropped;
-//   2. outliers: points whose residual exceeds both min_outlier_px and outlier_sigmas times the
-//      frame's own noise (sigma per axis estimated as median residual / 1.1774) are dropped.
+// The consistency check (both targets): target_model.hpp predicts every point from the target's pose
+// through the camera model and the residuals of its neighbours; the model is refitted after each of
+// these prunings of the points' local residuals (their disagreement with their neighbours):
+//   1. gross errors: while the largest exceeds max_residual_px, its whole group (a tag, or a
+//      checkerboard corner) is dropped;
+//   2. outliers: points whose local residual exceeds both min_outlier_px and outlier_sigmas times
+//      the frame's own noise (sigma per axis estimated as median local residual / 1.1774).
 // The frame is then rejected when too little of the target is left (fewer than min_tags tags; a
-// quarter of a checkerboard's corners dropped) or the RMS residual exceeds max_rms_px.
+// quarter of a checkerboard's corners dropped), when the RMS local residual exceeds max_rms_px, or
+// when the pose alone misses the points by an RMS above max_pose_rms_px (a wrong camera model or
+// target geometry).
 #pragma once
 
 #include <memory>
@@ -18,7 +21,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "detect/pose_fit.hpp"
+#include "detect/target_model.hpp"
 #include "models/camera.hpp"
 #include "models/dataset.hpp"
 #include "models/target.hpp"
@@ -29,13 +32,15 @@ struct DetectOptions {
   int min_tags = 4;              // AprilGrid: fewer accepted tags reject the frame
   int max_hamming = 1;           // AprilGrid: code bits libapriltag may correct (0..2)
   float quad_decimate = 3.0f;    // AprilGrid: tags are sought on the image decimated by this,
-  float fallback_decimate = 2.0f;  // and by this when that finds none of the grid's (0: never)
+  float fallback_decimate = 2.0f;  // and by this when that finds fewer than min_tags (0: never)
+  bool rolling_shutter = true;   // the consistency model lets each image row have its own pose
   bool refine_corners = true;    // X-junction refinement (false: the corners as libapriltag or
                                  // OpenCV report them, in our pixel convention)
   double max_residual_px = 2.0;  // pose-fit residual above which a tag / corner is dropped
   double outlier_sigmas = 5.0;   // ... and above which times the frame's noise a point is dropped,
-  double min_outlier_px = 0.3;   // when it also exceeds this
-  double max_rms_px = 1.0;       // pose-fit RMS above which the frame is rejected
+  double min_outlier_px = 0.5;   // when it also exceeds this
+  double max_rms_px = 1.0;       // RMS local residual above which the frame is rejected
+  double max_pose_rms_px = 3.0;  // RMS residual of the pose alone above which it is rejected
 };
 
 enum class DetectionOutcome {
@@ -49,7 +54,7 @@ struct Detection {
   DetectionOutcome outcome = DetectionOutcome::kNoTarget;
   std::vector<Observation> observations;  // accepted points, increasing point_id
   int dropped_points = 0;  // points found but dropped: duplicate tag ids, refinement lost, residual
-  double rms_px = 0.0;     // pose-fit RMS residual of the accepted points
+  double rms_px = 0.0;     // RMS local residual of the accepted points (target_model.hpp)
 };
 
 class TargetDetector {
@@ -73,17 +78,17 @@ inline Eigen::Vector2d pixel_from_apriltag(const double p[2]) {
 namespace detail {
 
 // The pruning half of the consistency check (1. and 2. of this file's comment; dropped points
-// counted in *dropped).
-// residual_px: the final residuals. False, with *points emptied, when fewer than 4 points or
-// min_groups groups remain or no pose fits.
+// counted in *dropped); radius_m: the neighbourhood of target_model.hpp. *model is left fitted to
+// the surviving points. False, with *points emptied, when fewer than 4 points or min_groups groups
+// remain or no pose fits.
 bool fit_and_prune(const CameraModel& camera, const DetectOptions& options, int min_groups,
-                   std::vector<Observation>* points, std::vector<int>* group, PlanePose* pose,
-                   std::vector<double>* residual_px, int* dropped);
-// The whole check: fit_and_prune, then the RMS test; fills out->outcome, observations (sorted by
-// id), rms_px and adds to dropped_points.
+                   double radius_m, std::vector<Observation>* points, std::vector<int>* group,
+                   TargetModel* model, int* dropped);
+// The whole check: fit_and_prune, then the RMS tests; fills out->outcome, observations (sorted by
+// id), rms_px (RMS local residual) and adds to dropped_points.
 void check_consistency(const CameraModel& camera, const DetectOptions& options,
                        std::vector<Observation> points, std::vector<int> group, int min_groups,
-                       Detection* out);
+                       double radius_m, Detection* out);
 // Throws unless gray is CV_8UC1 of the camera's size.
 void require_image(const cv::Mat& gray, const CameraModel& camera);
 

@@ -75,32 +75,51 @@ void residuals(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_
   out->resize(p_T.size());
   for (size_t i = 0; i < p_T.size(); ++i) {
     Eigen::Vector2d proj;
-    const Eigen::Vector3d p_C = pose.R_cam_target * p_T[i] + pose.t_cam_target;
-    (*out)[i] = camera.project(p_C, &proj) ? (proj - uv[i]).norm()
-                                           : std::numeric_limits<double>::infinity();
+    (*out)[i] = camera.project(pose.point_in_camera(p_T[i], uv[i].y()), &proj)
+                    ? (proj - uv[i]).norm()
+                    : std::numeric_limits<double>::infinity();
   }
 }
 
 }  // namespace
 
+Eigen::Vector3d PlanePose::point_in_camera(const Eigen::Vector3d& p_T, double row) const {
+  const double tau = row - row0;
+  return Exp(tau * w_per_row) * (R_cam_target * p_T) + t_cam_target + tau * u_per_row;
+}
+
+bool PlanePose::project(const CameraModel& camera, const Eigen::Vector3d& p_T, Eigen::Vector2d* uv) const {
+  constexpr int kRowIterations = 4;
+  double row = row0;
+  for (int k = 0; k < kRowIterations; ++k) {
+    if (!camera.project(point_in_camera(p_T, row), uv)) return false;
+    if (w_per_row.isZero(0.0) && u_per_row.isZero(0.0)) return true;
+    row = uv->y();
+  }
+  return true;
+}
+
 bool fit_plane_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_T,
-                    const std::vector<Eigen::Vector2d>& uv, double huber_px, PlanePose* pose,
-                    std::vector<double>* residuals_px) {
+                    const std::vector<Eigen::Vector2d>& uv, double huber_px, bool rolling_shutter,
+                    PlanePose* pose, std::vector<double>* residuals_px) {
   const size_t n = p_T.size();
   if (n < 4 || uv.size() != n) return false;
   PlanePose x;
   if (!initial_pose(camera, p_T, uv, &x)) return false;
+  x.row0 = 0.5 * camera.height();
+  const bool shutter = rolling_shutter && n >= kMinPointsForRollingShutter;
 
-  using Matrix6d = Eigen::Matrix<double, 6, 6>;
-  using Vector6d = Eigen::Matrix<double, 6, 1>;
-  using Matrix26d = Eigen::Matrix<double, 2, 6>;
+  using Matrix12d = Eigen::Matrix<double, 12, 12>;
+  using Vector12d = Eigen::Matrix<double, 12, 1>;
+  using Matrix2x12d = Eigen::Matrix<double, 2, 12>;
   constexpr int kMaxIterations = 30;
+  const double prior_weight = 1.0 / (kVelocityPriorSigma * kVelocityPriorSigma);
   double lambda = 1e-6;  // Levenberg-Marquardt damping, relative to the diagonal
   auto cost_at = [&](const PlanePose& at, double* cost) {
-    *cost = 0.0;
+    *cost = 0.5 * prior_weight * (at.w_per_row.squaredNorm() + at.u_per_row.squaredNorm());
     for (size_t i = 0; i < n; ++i) {
       Eigen::Vector2d proj;
-      if (!camera.project(at.R_cam_target * p_T[i] + at.t_cam_target, &proj)) return false;
+      if (!camera.project(at.point_in_camera(p_T[i], uv[i].y()), &proj)) return false;
       const double r = (proj - uv[i]).norm();
       *cost += r <= huber_px ? 0.5 * r * r : huber_px * (r - 0.5 * huber_px);  // Huber
     }
@@ -109,35 +128,48 @@ bool fit_plane_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d
   double cost;
   if (!cost_at(x, &cost)) return false;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    Matrix6d JtWJ = Matrix6d::Zero();
-    Vector6d JtWe = Vector6d::Zero();
+    Matrix12d JtWJ = Matrix12d::Zero();
+    Vector12d JtWe = Vector12d::Zero();
     for (size_t i = 0; i < n; ++i) {
+      const double tau = uv[i].y() - x.row0;
+      const Eigen::Matrix3d R_tau = Exp(tau * x.w_per_row);
       const Eigen::Vector3d Rp = x.R_cam_target * p_T[i];
+      const Eigen::Vector3d moved = R_tau * Rp;
       Eigen::Vector2d proj;
       Matrix23d d_uv_d_pC;
-      if (!camera.project(Rp + x.t_cam_target, &proj, &d_uv_d_pC)) return false;
+      if (!camera.project(moved + x.t_cam_target + tau * x.u_per_row, &proj, &d_uv_d_pC)) return false;
       const Eigen::Vector2d e = proj - uv[i];
       const double r = e.norm();
       const double w = r <= huber_px ? 1.0 : huber_px / r;  // IRLS weight of the Huber loss
-      Matrix26d J;
-      J.leftCols<3>() = -d_uv_d_pC * skew(Rp);
-      J.rightCols<3>() = d_uv_d_pC;
+      Matrix2x12d J = Matrix2x12d::Zero();
+      J.block<2, 3>(0, 0) = -d_uv_d_pC * R_tau * skew(Rp);
+      J.block<2, 3>(0, 3) = d_uv_d_pC;
+      if (shutter) {
+        J.block<2, 3>(0, 6) = -tau * d_uv_d_pC * skew(moved);
+        J.block<2, 3>(0, 9) = tau * d_uv_d_pC;
+      }
       JtWJ.noalias() += w * J.transpose() * J;
       JtWe.noalias() += w * J.transpose() * e;
     }
+    // The prior on the velocities (without the rolling shutter it pins them at zero).
+    JtWJ.block<6, 6>(6, 6).diagonal().array() += prior_weight;
+    JtWe.segment<3>(6) += prior_weight * x.w_per_row;
+    JtWe.segment<3>(9) += prior_weight * x.u_per_row;
     bool improved = false;
     for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
-      Matrix6d A = JtWJ;
+      Matrix12d A = JtWJ;
       A.diagonal() *= 1.0 + lambda;
-      const Vector6d step = A.ldlt().solve(-JtWe);
+      const Vector12d step = A.ldlt().solve(-JtWe);
       if (!step.allFinite()) return false;
-      PlanePose candidate;
-      candidate.R_cam_target = Exp(step.head<3>()) * x.R_cam_target;
-      candidate.t_cam_target = x.t_cam_target + step.tail<3>();
+      PlanePose candidate = x;
+      candidate.R_cam_target = Exp(step.segment<3>(0)) * x.R_cam_target;
+      candidate.t_cam_target = x.t_cam_target + step.segment<3>(3);
+      candidate.w_per_row = x.w_per_row + step.segment<3>(6);
+      candidate.u_per_row = x.u_per_row + step.segment<3>(9);
       double candidate_cost;
       if (cost_at(candidate, &candidate_cost) && candidate_cost <= cost) {
         const bool converged = cost - candidate_cost <= 1e-12 * (1.0 + cost) ||
-                               step.norm() < 1e-10 * (1.0 + x.t_cam_target.norm());
+                               step.head<6>().norm() < 1e-10 * (1.0 + x.t_cam_target.norm());
         x = candidate;
         cost = candidate_cost;
         lambda = std::max(lambda * 0.1, 1e-9);

@@ -27,6 +27,9 @@ constexpr double kTimeshiftSearchRange = 0.2;  // s
 // IMU data needed beyond each frame (s) so that the time shift can move during the solve.
 constexpr double kShiftMargin = 0.02;
 constexpr int kMinFrames = 10;
+// At most this share of the frames with a pose may lie outside the IMU's span (dropped); more is bad
+// input rather than a calibration of what is left.
+constexpr double kMaxUncoveredFraction = 0.05;
 // An IMU gap longer than this many median sample periods is bad input.
 constexpr double kMaxGapPeriods = 20.0;
 // The corner noise is never taken below this (px): noise-free data would give infinite weights.
@@ -81,11 +84,12 @@ void check_inputs(const Dataset& d) {
   const int64_t cam_first = cam.frames.front().t_ns, cam_last = cam.frames.back().t_ns;
   const int64_t search = static_cast<int64_t>(kTimeshiftSearchRange * 1e9);
   if (cam_last + search < imu_first || cam_first - search > imu_last) {
+    const double origin = static_cast<double>(std::min(imu_first, cam_first));
+    auto rel = [&](int64_t t) { return fmt(to_s * (static_cast<double>(t) - origin), 6); };
     throw_bad_input(imu_csv, 0,
-                    "the IMU samples (" + fmt(to_s * static_cast<double>(imu_last - imu_first)) +
-                        " s) do not overlap the camera frames: they end " +
-                        fmt(to_s * static_cast<double>(cam_first - imu_last)) + " s before the first frame or start " +
-                        fmt(to_s * static_cast<double>(imu_first - cam_last)) + " s after the last");
+                    "the IMU samples (t = " + rel(imu_first) + " .. " + rel(imu_last) + " s) do not cover the " +
+                        cam.name + " frames (t = " + rel(cam_first) + " .. " + rel(cam_last) +
+                        " s, both from the earlier first stamp); the IMU must record while the camera sees the target");
   }
   // No gap in the IMU over the frames' span.
   std::vector<int64_t> dts;
@@ -201,10 +205,13 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
     frames.push_back(std::move(f));
     used.push_back(k);
   }
-  if (static_cast<int>(frames.size()) < kMinFrames) {
+  const int uncovered = static_cast<int>(valid.size() - frames.size());
+  if (static_cast<int>(frames.size()) < kMinFrames || uncovered > kMaxUncoveredFraction * static_cast<double>(valid.size())) {
     throw_bad_input(join_path(dataset.root, "mav0/imu0/data.csv"), 0,
-                    "the IMU covers only " + std::to_string(frames.size()) + " of the " + std::to_string(valid.size()) +
-                        " frames with a target pose (at least " + std::to_string(kMinFrames) + " are needed)");
+                    "the IMU (t = " + fmt(imu.t_first(), 6) + " .. " + fmt(imu.t_last(), 6) + " s) covers only " +
+                        std::to_string(frames.size()) + " of the " + std::to_string(valid.size()) + " " + cam.name +
+                        " frames with a target pose (t = " + fmt(t_valid.front(), 6) + " .. " + fmt(t_valid.back(), 6) +
+                        " s, camera clock); the IMU must record during every frame");
   }
   const int K = static_cast<int>(frames.size());
 

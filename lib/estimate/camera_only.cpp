@@ -75,7 +75,7 @@ bool fit(const CameraModel& camera, const Frame& frame, double huber_px, FramePo
     uv.push_back(frame.observations[i].uv);
   }
   PlanePose pose;
-  if (!fit_plane_pose(camera, p_T, uv, huber_px, &pose, &w->residuals)) return false;
+  if (!fit_plane_pose(camera, p_T, uv, huber_px, /*rolling_shutter=*/false, &pose, &w->residuals)) return false;
   for (double r : w->residuals) {
     if (!std::isfinite(r)) return false;
   }
@@ -94,8 +94,9 @@ CameraOnlyFit fit_camera_only(const CameraModel& camera, const std::vector<Frame
   std::vector<FrameWork> work(n);
   const double huber = options.pixel_sigma_px > 0.0 ? 3.0 * options.pixel_sigma_px : kInitialHuberPx;
 
-  // Each frame from the previous frame's pose when that one is valid and its median residual
-  // stays small; from scratch otherwise.
+  // Each frame from the pose extrapolated from the two previous frames (constant velocity; from the
+  // previous pose alone after a gap) when the previous one is valid and the median residual stays
+  // small; from scratch otherwise.
   for (int k = 0; k < n; ++k) {
     FramePoseFit& f = out.frames[k];
     const int m = static_cast<int>(frames[k].observations.size());
@@ -103,8 +104,18 @@ CameraOnlyFit fit_camera_only(const CameraModel& camera, const std::vector<Frame
     f.inliers.resize(m);
     for (int i = 0; i < m; ++i) f.inliers[i] = i;
     if (k > 0 && out.frames[k - 1].valid) {
-      f.R_T_C = out.frames[k - 1].R_T_C;
-      f.p_T_C = out.frames[k - 1].p_T_C;
+      const FramePoseFit& a = out.frames[k - 1];
+      f.R_T_C = a.R_T_C;
+      f.p_T_C = a.p_T_C;
+      if (k > 1 && out.frames[k - 2].valid) {
+        const FramePoseFit& b = out.frames[k - 2];
+        const double ratio = static_cast<double>(frames[k].t_ns - frames[k - 1].t_ns) /
+                             static_cast<double>(frames[k - 1].t_ns - frames[k - 2].t_ns);
+        if (ratio > 0.5 && ratio < 2.0) {
+          f.R_T_C = a.R_T_C * Exp(ratio * Log(b.R_T_C.transpose() * a.R_T_C));
+          f.p_T_C = a.p_T_C + ratio * (a.p_T_C - b.p_T_C);
+        }
+      }
       if (track(camera, frames[k], huber, &f, &work[k])) {
         std::vector<double> r = work[k].residuals;
         std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());

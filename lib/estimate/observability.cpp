@@ -28,7 +28,8 @@ const char* group_motion(ParamGroup g) {
     case ParamGroup::kExtrinsicTranslation:
       return "rotate the sensor about all three axes (the lever arm shows only under rotation)";
     case ParamGroup::kGravityDirection:
-      return "move so that the accelerometers see gravity while the target is in view";
+      return "turn the sensor to several orientations (only a changing attitude separates the accelerometer "
+             "bias from the target's tilt)";
     case ParamGroup::kTimeshift:
       return "rotate the sensor back and forth so that the angular rate varies";
     case ParamGroup::kGyroScaleMisalignment:

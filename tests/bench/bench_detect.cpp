@@ -131,6 +131,7 @@ int main() {
   bench_one_core("AprilGrid 6x6 (decimate 3, default)", grid, camera, grid_images, options);
   DetectOptions decimate2 = options;
   decimate2.quad_decimate = 2.0f;
+  decimate2.fallback_decimate = 3.0f;
   bench_one_core("AprilGrid 6x6 (decimate 2)", grid, camera, grid_images, decimate2);
   bench_one_core("checkerboard 7x6", board, camera, board_images, options);
   bench_parallel("AprilGrid 6x6, all cores", grid, camera, grid_images);

@@ -93,13 +93,13 @@ TEST(DetectAprilGrid, BorderWidthMustMatchThePrint) {
 TEST(DetectAprilGrid, DuplicateTagIsNotReported) {
   const auto camera = euroc_cam0();
   const Target grid = Target::aprilgrid(3, 3, 0.088, 0.3, 2);
-  const Target single = Target::aprilgrid(1, 1, 0.088, 0.3, 2);
+  const Target single = Target::aprilgrid(1, 1, 0.12, 0.3, 2);  // printed larger, beside the grid
   RenderOptions clean;
   clean.background = 0.0;  // marks off-paper pixels
   const TargetRenderer grid_renderer(camera, grid, clean), single_renderer(camera, single, clean);
   const Eigen::Matrix3d R = Eigen::Vector3d(1, -1, -1).asDiagonal();
   const Eigen::Matrix4d T_grid = test::make_pose(R, Eigen::Vector3d(-0.25, 0.16, 0.9));
-  const Eigen::Matrix4d T_single = test::make_pose(R, Eigen::Vector3d(0.3, -0.02, 0.9));  // its paper clear of the grid
+  const Eigen::Matrix4d T_single = test::make_pose(R, Eigen::Vector3d(0.3, -0.02, 0.9));
   cv::Mat image = grid_renderer.render(T_grid, 1);
   const cv::Mat copy = single_renderer.render(T_single, 1);
   image.setTo(100, image == 0);
@@ -167,12 +167,13 @@ TEST(DetectAprilGrid, ImageOfTheWrongSizeIsBadInput) {
   }
 }
 
-// The corners disagree with the camera model given (EuRoC's strong radial distortion left out) far
-// beyond the noise: the frame is rejected, or only a consistent part of it kept.
+// The corners disagree with the camera model given far beyond what the model can absorb (EuRoC's
+// barrel distortion described as pincushion): the frame is rejected, or only a small consistent
+// part of it kept.
 TEST(DetectAprilGrid, CornersInconsistentWithTheCameraAreRejected) {
   const auto camera = euroc_cam0();
-  const auto undistorted = std::shared_ptr<const CameraModel>(
-      make_camera(VIC_CAMERA_PINHOLE, {458.654, 457.296, 367.215, 248.375}, 752, 480));
+  const auto wrong = std::shared_ptr<const CameraModel>(make_camera(
+      VIC_CAMERA_PINHOLE_RADTAN, {458.654, 457.296, 367.215, 248.375, 0.28, 0.07, 0.0, 0.0}, 752, 480));
   const Target target = Target::aprilgrid(6, 6, 0.088, 0.3, 2);
   const TargetRenderer renderer(camera, target, euroc_like());
   const Eigen::Matrix3d R = Exp(Eigen::Vector3d(0.2, 0.25, 0.1)) * Eigen::Vector3d(1, -1, -1).asDiagonal();
@@ -180,12 +181,12 @@ TEST(DetectAprilGrid, CornersInconsistentWithTheCameraAreRejected) {
   const cv::Mat image = renderer.render(T, 1);
   const Detection good = make_target_detector(target, camera)->detect(image);
   ASSERT_EQ(good.outcome, DetectionOutcome::kAccepted);
+  EXPECT_EQ(good.observations.size(), static_cast<size_t>(target.num_points()));
   EXPECT_LT(good.rms_px, 0.1);
-  const Detection bad = make_target_detector(target, undistorted)->detect(image);
-  EXPECT_TRUE(bad.outcome != DetectionOutcome::kAccepted ||
-              bad.observations.size() < good.observations.size() / 2)
+  const Detection bad = make_target_detector(target, wrong)->detect(image);
+  EXPECT_TRUE(bad.outcome != DetectionOutcome::kAccepted || bad.observations.size() < good.observations.size() / 2)
       << "kept " << bad.observations.size() << " of " << good.observations.size();
-  EXPECT_GT(bad.dropped_points, 0);
+  EXPECT_GT(bad.dropped_points, target.num_points() / 2);
 }
 
 TEST(DetectAprilGrid, SameImageSameDetection) {

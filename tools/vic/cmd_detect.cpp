@@ -30,12 +30,12 @@ class DetectCommand : public Command {
       const std::string name = dataset.camera(camera).name;
       std::cerr << "detecting the target in " << name << "'s images" << std::endl;
       const auto start = std::chrono::steady_clock::now();
+      const std::string corners = dataset_ + "/mav0/" + name + "/corners.csv";
       size_t counts[VIC_DETECT_NUM_COUNTS] = {};
-      const vic_status status =
-          vic_detect_dataset(dataset.get(), camera, redetect_ ? 1 : 0, threads_, VIC_DETECT_NUM_COUNTS, counts);
+      const vic_status status = vic_detect_dataset(dataset.get(), camera, redetect_ ? 1 : 0, threads_,
+                                                   corners.c_str(), VIC_DETECT_NUM_COUNTS, counts);
       if (status != VIC_OK) throw StatusError(status, vic_dataset_errmsg(dataset.get()));
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const std::string corners = dataset_ + "/mav0/" + name + "/corners.csv";
       if (counts[VIC_DETECT_KEPT] != 0) {
         std::cerr << "vic: " << corners << " exists; kept it (--redetect replaces it)" << std::endl;
         std::cout << name << ": kept " << corners << " (" << counts[VIC_DETECT_FRAMES] << " frames, "

@@ -1,0 +1,376 @@
+// Benchmark of the batch-ml backend: prints the figures of its acceptance (issue 3).
+//
+//   bench_batch_ml [speed] [euroc] [montecarlo [SEEDS]] [bad]     (no argument: all, 100 seeds)
+//
+//  speed       the full EuRoC imu_april cam0 dataset with scale-misalignment-gsens: wall and CPU
+//              time of loading and of each stage, peak memory; the two sparse solvers compared;
+//              the runtime of a 60 s simulated dataset against a 15 s one.
+//  euroc       Nikolic 2016 Table III on EuRoC: calibrated ("intr. off") and
+//              scale-misalignment-gsens ("intr. on"), the whole sequence and the windows 1-24 s,
+//              24-47 s, 47-70 s, against EuRoC's published cam0 extrinsics and basalt's.
+//  montecarlo  simulated MPU9150-grade data (Nikolic 2016 Table II noise, 400 Hz IMU, 20 Hz camera,
+//              20 s, Table V-sized scale/misalignment, small g-sensitivity, 3 ms shift): RMS error,
+//              mean error / sigma and std / reported sigma over the seeds.
+//  bad         target never seen, IMU not covering the frames, no rotation, a 1 h IMU gap.
+#include <sys/resource.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "estimate/calibrate.hpp"
+#include "io/euroc.hpp"
+#include "math/so3.hpp"
+#include "sim/simulator.hpp"
+
+using namespace vic;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double wall_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double peak_rss_mb() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+std::string data_dir() {
+  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
+  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
+}
+
+// The references of shared/data/README.md.
+Eigen::Matrix4d euroc_T_imu_cam() {
+  Eigen::Matrix4d T;
+  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0,
+      0, 1;
+  return T;
+}
+Eigen::Matrix3d basalt_R_imu_cam() {
+  return Eigen::Quaterniond(0.71231, -0.00724, 0.00754, 0.70178).normalized().toRotationMatrix();
+}
+const Eigen::Vector3d kBasaltP(-0.01677, -0.06894, 0.00514);
+
+Eigen::Vector3d p_imu_cam(const CalibrationResult& r) {
+  const Eigen::Matrix4d& T = r.cameras[0].T_cam_imu;
+  return -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+}
+Eigen::Matrix3d R_imu_cam(const CalibrationResult& r) { return r.cameras[0].T_cam_imu.topLeftCorner<3, 3>().transpose(); }
+
+// Frames and IMU samples of [t0, t1] s after the first frame (IMU with 0.5 s on either side).
+Dataset window(const Dataset& d, double t0, double t1) {
+  Dataset w = d;
+  const int64_t origin = d.cameras[0].frames.front().t_ns;
+  auto in = [&](int64_t t, double margin) {
+    const double s = 1e-9 * static_cast<double>(t - origin);
+    return s >= t0 - margin && s <= t1 + margin;
+  };
+  w.imu.clear();
+  for (const ImuSample& s : d.imu) {
+    if (in(s.t_ns, 0.5)) w.imu.push_back(s);
+  }
+  w.cameras[0].frames.clear();
+  for (const Frame& f : d.cameras[0].frames) {
+    if (in(f.t_ns, 0.0)) w.cameras[0].frames.push_back(f);
+  }
+  return w;
+}
+
+void print_timing(const char* label, const CalibrationResult& r, double wall, double cpu) {
+  const CalibrationTiming& t = r.timing;
+  std::printf("  %-18s wall %.3f s, cpu %.3f s: initialisation %.3f, integration+Jacobians %.3f, "
+              "linearisation %.3f, solve %.3f, covariance %.3f (%d iterations)\n",
+              label, wall, cpu, t.initialisation_s, t.integration_s, t.linearisation_s, t.solve_s, t.covariance_s,
+              r.iterations);
+}
+
+// ------------------------------------------------------------------------------------------------
+
+SimConfig mpu9150_config(uint64_t seed, double duration_s) {
+  // Nikolic 2016 Table II (MPU9150) noise; 400 Hz IMU, 20 Hz camera; IMU intrinsics of Table V's
+  // size; rotation 1.25 x the simulator's default amplitudes and frequencies (peak rates ~2 rad/s).
+  SimConfig c;
+  c.seed = seed;
+  c.duration_s = duration_s;
+  c.imu_rate_hz = 400.0;
+  c.camera_rate_hz = 20.0;
+  c.timeshift_cam_imu = 0.003;
+  c.imu_noise.gyroscope_noise_density = 8.94e-5;
+  c.imu_noise.gyroscope_random_walk = 1.08e-5;
+  c.imu_noise.accelerometer_noise_density = 2.24e-3;
+  c.imu_noise.accelerometer_random_walk = 7.53e-5;
+  c.imu_noise.update_rate = 400.0;
+  c.S_g << 1.00218, 0.0, 0.0, -0.0163, 0.99023, 0.0, 0.00881, 0.00136, 1.00233;
+  c.S_a << 0.99861, 0.0000353, -0.0000257, 0.0000027, 1.00619, 0.0000464, 0.0000115, -0.0000116, 1.00574;
+  c.T_g << 2e-4, -1e-4, 3e-4, 1e-4, 2e-4, -2e-4, -3e-4, 1e-4, 1e-4;
+  c.trajectory.rotation_amplitude_rad *= 1.25;
+  c.trajectory.rotation_frequency_hz *= 1.25;
+  c.trajectory.position_frequency_hz *= 1.25;
+  return c;
+}
+
+void bench_speed() {
+  std::printf("== speed: EuRoC imu_april cam0 (72 s), scale-misalignment-gsens, one thread ==\n");
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    char line[128] = "";
+    if (std::fgets(line, sizeof line, f)) std::printf(" machine load (/proc/loadavg): %s", line);
+    std::fclose(f);
+  }
+  // Best of three runs (the machine is shared); loading included.
+  double best_total = 1e9;
+  for (int run = 0; run < 3; ++run) {
+    const Clock::time_point w0 = Clock::now();
+    const double c0 = cpu_now();
+    const Dataset d = load_dataset(data_dir());
+    const double load_wall = wall_since(w0), load_cpu = cpu_now() - c0;
+    CalibrationOptions o;
+    o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+    const Clock::time_point w1 = Clock::now();
+    const double c1 = cpu_now();
+    const CalibrationResult r = calibrate(d, VIC_BACKEND_BATCH_ML, o);
+    const double cal_wall = wall_since(w1), cal_cpu = cpu_now() - c1;
+    std::printf(" run %d: total wall %.3f s (cpu %.3f s); loading wall %.3f s (cpu %.3f s), %zu IMU samples, %zu frames\n",
+                run + 1, load_wall + cal_wall, load_cpu + cal_cpu, load_wall, load_cpu, d.imu.size(),
+                d.cameras[0].frames.size());
+    print_timing("calibrate", r, cal_wall, cal_cpu);
+    best_total = std::min(best_total, load_wall + cal_wall);
+  }
+  std::printf(" best total wall %.3f s (goal <= 1 s); peak memory (RSS) %.1f MB\n", best_total, peak_rss_mb());
+
+  std::printf(" sparse solvers on the same problem (solve = all iterations, covariance = final Schur):\n");
+  const Dataset d = load_dataset(data_dir());
+  for (BatchSolverMethod m : {BatchSolverMethod::kBlockElimination, BatchSolverMethod::kCholmod}) {
+    CalibrationOptions o;
+    o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+    o.batch_solver = m;
+    const CalibrationResult r = calibrate(d, VIC_BACKEND_BATCH_ML, o);
+    const Eigen::Vector3d p = p_imu_cam(r);
+    std::printf("  %-18s solve %.3f s, covariance %.3f s; p_imu_cam (%.6f, %.6f, %.6f) mm, sigma_x %.6f mm\n",
+                m == BatchSolverMethod::kCholmod ? "CHOLMOD" : "block elimination", r.timing.solve_s,
+                r.timing.covariance_s, 1e3 * p.x(), 1e3 * p.y(), 1e3 * p.z(),
+                1e3 * r.cameras[0].sigma_translation_m.x());
+  }
+
+  std::printf(" scaling with the dataset's length (simulated, scale-misalignment-gsens, best of 5 runs):\n");
+  double wall[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0};
+  const double durations[2] = {15.0, 60.0};
+  for (int i = 0; i < 2; ++i) {
+    const SimOutput sim = simulate(mpu9150_config(1, durations[i]));
+    CalibrationOptions o;
+    o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+    double best_wall = 1e9, best_cpu = 1e9;
+    CalibrationResult r;
+    for (int run = 0; run < 5; ++run) {
+      const Clock::time_point w = Clock::now();
+      const double c = cpu_now();
+      r = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, o);
+      best_cpu = std::min(best_cpu, cpu_now() - c);
+      best_wall = std::min(best_wall, wall_since(w));
+    }
+    wall[i] = best_wall;
+    cpu[i] = best_cpu;
+    char label[32];
+    std::snprintf(label, sizeof label, "%.0f s, last run", durations[i]);
+    std::printf("  %4.0f s (%d frames): best wall %.3f s, best cpu %.3f s\n", durations[i], r.frames_used, best_wall, best_cpu);
+    print_timing(label, r, r.runtime_s, best_cpu);
+  }
+  std::printf("  ratio 60 s / 15 s: wall %.2f, cpu %.2f (goal <= 4.5)\n\n", wall[1] / wall[0], cpu[1] / cpu[0]);
+}
+
+// ------------------------------------------------------------------------------------------------
+
+void bench_euroc() {
+  std::printf("== EuRoC imu_april cam0 (Nikolic 2016 Table III analogue) ==\n");
+  const Dataset full = load_dataset(data_dir());
+  const Eigen::Matrix4d T_ref = euroc_T_imu_cam();
+  const Eigen::Vector3d p_euroc = T_ref.topRightCorner<3, 1>();
+  const Eigen::Matrix3d R_euroc = T_ref.topLeftCorner<3, 3>();
+  std::printf(" references: EuRoC p_imu_cam (%.2f, %.2f, %.2f) mm; basalt (%.2f, %.2f, %.2f) mm; rotation "
+              "EuRoC vs basalt %.2f mrad\n",
+              1e3 * p_euroc.x(), 1e3 * p_euroc.y(), 1e3 * p_euroc.z(), 1e3 * kBasaltP.x(), 1e3 * kBasaltP.y(),
+              1e3 * kBasaltP.z(), 1e3 * Log(R_euroc.transpose() * basalt_R_imu_cam()).norm());
+  std::printf(" %-24s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %6s\n", "model", "window", "p_imu_cam [mm]",
+              "sigma [mm]", "d_EuRoC", "d_basalt", "rot_EuRoC", "rot_bas.", "sig_rot", "ts [ms]", "cost");
+  std::printf(" %-24s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %6s\n", "", "", "", "", "[mm]", "[mm]", "[mrad]",
+              "[mrad]", "[mrad]", "", "");
+  for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
+    std::vector<Eigen::Vector3d> p_windows;
+    std::vector<Eigen::Matrix3d> R_windows;
+    const double windows[4][2] = {{0.0, 1e9}, {1.0, 24.0}, {24.0, 47.0}, {47.0, 70.0}};
+    for (int w = 0; w < 4; ++w) {
+      const Dataset d = w == 0 ? full : window(full, windows[w][0], windows[w][1]);
+      CalibrationOptions o;
+      o.imu_model = model;
+      char label[32];
+      if (w == 0) {
+        std::snprintf(label, sizeof label, "all");
+      } else {
+        std::snprintf(label, sizeof label, "%.0f-%.0f s", windows[w][0], windows[w][1]);
+      }
+      try {
+        const CalibrationResult r = calibrate(d, VIC_BACKEND_BATCH_ML, o);
+        const Eigen::Vector3d p = p_imu_cam(r);
+        const Eigen::Matrix3d R = R_imu_cam(r);
+        const Eigen::Vector3d s = 1e3 * r.cameras[0].sigma_translation_m;
+        std::printf(" %-24s %-10s (%7.2f, %7.2f, %6.2f) (%5.2f, %5.2f, %5.2f) %9.2f %9.2f %9.2f %9.2f %9.3f %8.3f %6.3f\n",
+                    imu_model_name(model), label, 1e3 * p.x(), 1e3 * p.y(), 1e3 * p.z(), s.x(), s.y(), s.z(),
+                    1e3 * (p - p_euroc).norm(), 1e3 * (p - kBasaltP).norm(), 1e3 * Log(R_euroc.transpose() * R).norm(),
+                    1e3 * Log(basalt_R_imu_cam().transpose() * R).norm(), 1e3 * r.cameras[0].sigma_rotation_rad.norm(),
+                    1e3 * r.cameras[0].timeshift_cam_imu, r.normalized_cost);
+        if (w > 0) {
+          p_windows.push_back(p);
+          R_windows.push_back(R);
+        }
+      } catch (const Error& e) {
+        std::printf(" %-24s %-10s failed: %s\n", imu_model_name(model), label, e.what());
+      }
+    }
+    double dp = 0.0, dr = 0.0;
+    for (size_t i = 0; i < p_windows.size(); ++i) {
+      for (size_t j = i + 1; j < p_windows.size(); ++j) {
+        dp = std::max(dp, (p_windows[i] - p_windows[j]).norm());
+        dr = std::max(dr, Log(R_windows[i].transpose() * R_windows[j]).norm());
+      }
+    }
+    std::printf(" %-24s windows agree within %.2f mm and %.2f mrad (goal 2 mm, 2 mrad)\n", imu_model_name(model),
+                1e3 * dp, 1e3 * dr);
+  }
+  std::printf("\n");
+}
+
+// ------------------------------------------------------------------------------------------------
+
+void bench_montecarlo(int seeds) {
+  std::printf("== Monte Carlo: %d seeds, MPU9150-grade simulation, scale-misalignment-gsens ==\n", seeds);
+  std::vector<Eigen::Matrix<double, 7, 1>> errors, sigmas;
+  double max_iterations = 0, sum_cost = 0.0, sum_runtime = 0.0;
+  int failures = 0;
+  for (int s = 0; s < seeds; ++s) {
+    const SimOutput sim = simulate(mpu9150_config(1000 + s, 20.0));
+    CalibrationOptions o;
+    o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+    try {
+      const CalibrationResult r = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, o);
+      const Eigen::Matrix4d& T = r.cameras[0].T_cam_imu;
+      const Eigen::Matrix4d& Tt = sim.truth.cameras[0].T_cam_imu;
+      Eigen::Matrix<double, 7, 1> e, sg;
+      e.head<3>() = Log(Tt.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>());
+      e.segment<3>(3) = p_imu_cam(r) + Tt.topLeftCorner<3, 3>().transpose() * Tt.topRightCorner<3, 1>();
+      e(6) = r.cameras[0].timeshift_cam_imu - sim.truth.cameras[0].timeshift_cam_imu;
+      sg << r.cameras[0].sigma_rotation_rad, r.cameras[0].sigma_translation_m, r.cameras[0].sigma_timeshift_s;
+      errors.push_back(e);
+      sigmas.push_back(sg);
+      max_iterations = std::max<double>(max_iterations, r.iterations);
+      sum_cost += r.normalized_cost;
+      sum_runtime += r.runtime_s;
+    } catch (const Error& e) {
+      ++failures;
+      std::printf(" seed %d failed: %s\n", 1000 + s, e.what());
+    }
+  }
+  const int n = static_cast<int>(errors.size());
+  Eigen::Matrix<double, 7, 1> mean = Eigen::Matrix<double, 7, 1>::Zero(), ms = mean, msig2 = mean, var = mean;
+  for (int i = 0; i < n; ++i) {
+    mean += errors[i] / n;
+    ms += errors[i].cwiseAbs2() / n;
+    msig2 += sigmas[i].cwiseAbs2() / n;
+  }
+  for (int i = 0; i < n; ++i) var += (errors[i] - mean).cwiseAbs2() / (n - 1);
+  const char* names[7] = {"rotation x", "rotation y", "rotation z", "translation x", "translation y", "translation z",
+                          "time shift"};
+  const double unit[7] = {1e3, 1e3, 1e3, 1e3, 1e3, 1e3, 1e6};
+  const char* units[7] = {"mrad", "mrad", "mrad", "mm", "mm", "mm", "us"};
+  const double goal[7] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 20.0};
+  std::printf(" %d runs (%d failed), normalised cost mean %.4f, iterations <= %.0f, mean runtime %.3f s\n", n,
+              failures, sum_cost / n, max_iterations, sum_runtime / n);
+  std::printf(" %-14s %10s %6s %10s %10s %12s %12s\n", "", "RMS error", "goal", "mean err", "sigma", "mean/sigma",
+              "std/sigma");
+  bool all = failures == 0;
+  for (int i = 0; i < 7; ++i) {
+    const double sigma = std::sqrt(msig2(i));
+    const double rms = std::sqrt(ms(i));
+    const double z = mean(i) / sigma, spread = std::sqrt(var(i)) / sigma;
+    const bool ok = unit[i] * rms <= goal[i] && std::abs(z) < 0.3 && spread > 0.8 && spread < 1.2;
+    all = all && ok;
+    std::printf(" %-14s %7.4f %-4s %4.0f %10.4f %10.4f %12.3f %12.3f %s\n", names[i], unit[i] * rms, units[i], goal[i],
+                unit[i] * mean(i), unit[i] * sigma, z, spread, ok ? "" : "  <- outside the goal");
+  }
+  std::printf(" goals: RMS <= 1 mm, 1 mrad, 20 us; |mean| < 0.3 sigma; std within +-20 %% of sigma "
+              "(1-sigma sampling error of std/sigma with %d seeds: %.3f): %s\n\n",
+              n, 1.0 / std::sqrt(2.0 * (n - 1)), all ? "all met" : "NOT all met");
+}
+
+// ------------------------------------------------------------------------------------------------
+
+void bench_bad() {
+  std::printf("== bad data (exit 1: not observable / diverged, exit 2: bad input) ==\n");
+  const SimOutput sim = simulate(mpu9150_config(1, 10.0));
+  auto report = [](const char* label, const Dataset& d) {
+    try {
+      calibrate(d, VIC_BACKEND_BATCH_ML, CalibrationOptions());
+      std::printf(" %-26s no error (unexpected)\n", label);
+    } catch (const Error& e) {
+      const int exit_code = e.status() == VIC_ERROR_BAD_INPUT ? 2 : 1;
+      std::printf(" %-26s exit %d (status %d): %s\n", label, exit_code, static_cast<int>(e.status()), e.what());
+    }
+  };
+  Dataset d = sim.dataset;
+  d.cameras[0].frames.clear();
+  report("target never seen", d);
+  d = sim.dataset;
+  for (ImuSample& s : d.imu) s.t_ns += 600 * 1000000000LL;
+  report("IMU not covering frames", d);
+  d = sim.dataset;
+  d.imu.resize(d.imu.size() / 3);
+  report("IMU covering a third", d);
+  SimConfig c = mpu9150_config(2, 10.0);
+  c.trajectory.rotation_amplitude_rad.setZero();
+  report("no rotation", simulate(c).dataset);
+  d = sim.dataset;
+  for (size_t i = d.imu.size() / 2; i < d.imu.size(); ++i) d.imu[i].t_ns += 3600 * 1000000000LL;
+  report("1 h gap in the IMU", d);
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool speed = argc == 1, euroc = argc == 1, montecarlo = argc == 1, bad = argc == 1;
+  int seeds = 100;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "speed") speed = true;
+    else if (a == "euroc") euroc = true;
+    else if (a == "bad") bad = true;
+    else if (a == "montecarlo") {
+      montecarlo = true;
+      if (i + 1 < argc && std::atoi(argv[i + 1]) > 0) seeds = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [speed] [euroc] [montecarlo [SEEDS]] [bad]\n", argv[0]);
+      return 2;
+    }
+  }
+  try {
+    if (speed) bench_speed();
+    if (euroc) bench_euroc();
+    if (montecarlo) bench_montecarlo(seeds);
+    if (bad) bench_bad();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "bench_batch_ml: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
