@@ -84,12 +84,10 @@ void AprilGridDetector::add_seeds(const cv::Mat& gray, std::vector<Observation>*
   std::unique_ptr<zarray_t, void (*)(zarray_t*)> detections(
       apriltag_detector_detect(detector_, &image), apriltag_detections_destroy);
   if (!detections) throw std::bad_alloc();
-  if (grid_tags(detections.get()) < options_.min_tags && options_.fallback_decimate > 0.0f) {
-    detector_->quad_decimate = options_.fallback_decimate;  // a small, distant or partly seen grid
-    std::unique_ptr<zarray_t, void (*)(zarray_t*)> second(apriltag_detector_detect(detector_, &image),
-                                                          apriltag_detections_destroy);
-    if (!second) throw std::bad_alloc();
-    if (grid_tags(second.get()) > grid_tags(detections.get())) detections = std::move(second);
+  if (grid_tags(detections.get()) == 0 && options_.fallback_decimate > 0.0f) {
+    detector_->quad_decimate = options_.fallback_decimate;  // a small or distant grid
+    detections.reset(apriltag_detector_detect(detector_, &image));
+    if (!detections) throw std::bad_alloc();
   }
   zarray_t* found = detections.get();
 

@@ -4,24 +4,25 @@
 // grid's gap crossings interrupt (AprilTag issue #141, Kalibr issue #760): alone it finds only part
 // of an AprilGrid's tags. It provides the seeds; the grid's geometry finds the rest:
 // 1. Seeds: libapriltag finds tag36h11 tags (black border of tagBorderBits cells, tag_family.hpp)
-//    on the image decimated by quad_decimate; when that finds fewer than min_tags of the grid's tags
-//    (a small, distant or partly seen grid), also by fallback_decimate, keeping what finds more. Ids outside the grid are ignored, an id seen twice is
-//    dropped. Its corners p[0..3] (tag coordinates (-1, 1), (1, 1), (1, -1), (-1, -1): the bitmap's
-//    lower-left, lower-right, upper-right and upper-left) are points tag_corner_ids(id), moved by
-//    -1/2 px into our pixel convention.
+//    on the image decimated by quad_decimate, or by fallback_decimate when that finds none of the
+//    grid's tags (a small or distant grid); a few seeds suffice, the growth of 3. finds the rest.
+//    Ids outside the grid are ignored, an id seen twice is dropped. Its corners p[0..3] (tag
+//    coordinates (-1, 1), (1, 1), (1, -1), (-1, -1): the bitmap's lower-left, lower-right,
+//    upper-right and upper-left) are points tag_corner_ids(id), moved by -1/2 px into our pixel
+//    convention.
 // 2. Each corner is an X-junction (tag, crossing square, two white gaps) refined at full resolution
 //    from the pattern around it that is the same whatever the tag's code: the gaps, the crossing
 //    square and the tag's black border (corner_refine.hpp).
 // 3. The target model (target_model.hpp: the pose through the camera model and the neighbours'
 //    residuals) is fitted to the points, pruning inconsistent tags (detector.hpp). Every tag not
-//    found yet is predicted from the model: it is accepted when the
-//    grey levels at its data cells' centres, thresholded midway between its black ring and the white
-//    gaps around it, match its code (at most 1 in 12 visible cells differ, half of them visible),
-//    and its corners are then refined from their predicted positions. Fit and prediction are
-//    repeated while tags are added (at most 3 times).
-// 4. Every point must look like its junction where the final model puts it: the two black quadrants (into the
-//    tag and into the crossing square) darker than the two white ones (the gaps) by kMinContrast;
-//    then the consistency check of detector.hpp, a tag being a group.
+//    found yet is predicted from the model: it is accepted when the grey levels at its data cells'
+//    centres, thresholded midway between its black ring and the white gaps around it, match its
+//    code (at most 1 in 12 visible cells differ, half of them visible), and its corners are then
+//    refined from their predicted positions (each within kMaxPredictionCells of its prediction).
+//    Fit and prediction are repeated while tags are added (at most 3 times).
+// 4. Every point must look like its junction where the final model puts it: the two black
+//    quadrants (into the tag and into the crossing square) darker than the two white ones (the
+//    gaps) by kMinContrast; then the consistency check of detector.hpp, a tag being a group.
 #pragma once
 
 #include <memory>

@@ -32,7 +32,7 @@ struct DetectOptions {
   int min_tags = 4;              // AprilGrid: fewer accepted tags reject the frame
   int max_hamming = 1;           // AprilGrid: code bits libapriltag may correct (0..2)
   float quad_decimate = 3.0f;    // AprilGrid: tags are sought on the image decimated by this,
-  float fallback_decimate = 2.0f;  // and by this when that finds fewer than min_tags (0: never)
+  float fallback_decimate = 2.0f;  // and by this when that finds none of the grid's (0: never)
   bool rolling_shutter = true;   // the consistency model lets each image row have its own pose
   bool refine_corners = true;    // X-junction refinement (false: the corners as libapriltag or
                                  // OpenCV report them, in our pixel convention)

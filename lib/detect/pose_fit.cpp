@@ -84,6 +84,7 @@ void residuals(const CameraModel& camera, const std::vector<Eigen::Vector3d>& p_
 }  // namespace
 
 Eigen::Vector3d PlanePose::point_in_camera(const Eigen::Vector3d& p_T, double row) const {
+  if (w_per_row.isZero(0.0) && u_per_row.isZero(0.0)) return R_cam_target * p_T + t_cam_target;
   const double tau = row - row0;
   return Exp(tau * w_per_row) * (R_cam_target * p_T) + t_cam_target + tau * u_per_row;
 }
@@ -132,7 +133,7 @@ bool fit_plane_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d
     Vector12d JtWe = Vector12d::Zero();
     for (size_t i = 0; i < n; ++i) {
       const double tau = uv[i].y() - x.row0;
-      const Eigen::Matrix3d R_tau = Exp(tau * x.w_per_row);
+      const Eigen::Matrix3d R_tau = shutter ? Exp(tau * x.w_per_row) : Eigen::Matrix3d::Identity();
       const Eigen::Vector3d Rp = x.R_cam_target * p_T[i];
       const Eigen::Vector3d moved = R_tau * Rp;
       Eigen::Vector2d proj;
@@ -148,8 +149,8 @@ bool fit_plane_pose(const CameraModel& camera, const std::vector<Eigen::Vector3d
         J.block<2, 3>(0, 6) = -tau * d_uv_d_pC * skew(moved);
         J.block<2, 3>(0, 9) = tau * d_uv_d_pC;
       }
-      JtWJ.noalias() += w * J.transpose() * J;
-      JtWe.noalias() += w * J.transpose() * e;
+      JtWJ.noalias() += w * J.transpose().lazyProduct(J);
+      JtWe.noalias() += w * J.transpose().lazyProduct(e);
     }
     // The prior on the velocities (without the rolling shutter it pins them at zero).
     JtWJ.block<6, 6>(6, 6).diagonal().array() += prior_weight;

@@ -47,9 +47,9 @@ Eigen::Vector2d TargetModel::correction(const Eigen::Vector3d& p_T, int group) c
   for (size_t j = 0; j < p_T_.size(); ++j) {
     if (!projects_[j] || group_[j] == group) continue;
     const Eigen::Vector2d d = (p_T_[j] - p_T).head<2>();
-    const double distance = d.norm();
-    if (distance >= radius_) continue;
-    const double w = 1.0 - distance / radius_;
+    const double distance2 = d.squaredNorm();
+    if (distance2 >= radius_ * radius_) continue;
+    const double w = 1.0 - std::sqrt(distance2) / radius_;
     const Eigen::Vector3d x(1.0, d.x() / radius_, d.y() / radius_);
     N += w * x * x.transpose();
     b += w * x * residual_[j].transpose();

@@ -1,6 +1,7 @@
 // Where the target's points appear in the image, from the points detected so far: the target's
-// planar pose through the camera model (pose_fit.hpp, rolling shutter optional), plus a smooth correction for what a pose
-// cannot explain (rolling shutter, intrinsics not quite right, a board not quite flat). The
+// planar pose through the camera model (pose_fit.hpp, rolling shutter optional), plus a smooth
+// correction for what the pose cannot explain (intrinsics not quite right, a board not quite flat,
+// a rolling shutter beyond constant velocity). The
 // correction at a target point p comes from the pose residuals r = uv - projection of the detected
 // points of OTHER groups (tags, or checkerboard corners) within `radius` of p on the target: the
 // value at p of the plane r(q) = a + B (q - p) fitted to them by least squares with weights
