@@ -5,7 +5,9 @@ if(NOT TARGET vic_cli)
 endif()
 set(VIC_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python 3 with numpy, PyYAML and pytest for the CLI tests")
-foreach(test_file test_exit_codes test_simulate test_conventions test_noise)
+file(GLOB _cli_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
+foreach(test_path ${_cli_tests})
+  get_filename_component(test_file ${test_path} NAME_WE)
   add_test(NAME cli.${test_file}
     COMMAND ${VIC_TEST_PYTHON} -m pytest -q -p no:cacheprovider
             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp_${test_file}
