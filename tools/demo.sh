@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on an embedded default: simulate a 20 s EuRoC-like dataset (AprilGrid, 200 Hz IMU,
-# 20 Hz camera, 3 ms time shift), calibrate it with batch-ml and print the result against the truth.
+# 20 Hz camera, 3 ms time shift), calibrate it with batch-ml and print the result against the truth,
+# then diagnose it against Hol 2010's model (no time shift): vic must name the time shift.
 # Installs what is missing and builds vic first.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,3 +24,6 @@ YAML
 build/bin/vic simulate "$work/config.yaml" "$work/sim"
 build/bin/vic calibrate "$work/sim" --backend batch-ml --imu-model calibrated --json > "$work/result.json"
 /usr/bin/python3 tools/compare_truth.py "$work/sim/truth.yaml" "$work/result.json"
+echo
+echo "== vic diagnose (base model: calibrated, no time shift)"
+build/bin/vic diagnose "$work/sim"

@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libopencv-dev libapriltag-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev pybind11-dev
   python3 python3-numpy python3-yaml python3-pytest
+  python3-dev python3-venv chromium
 )
 
 missing=()

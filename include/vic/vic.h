@@ -318,6 +318,79 @@ VIC_EXPORT const char* vic_result_json(const vic_result* result);
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_json(const vic_result* result, const char* path);
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_yaml(const vic_result* result, const char* path);
 
+/* Writes Kalibr's output files of kalibr_calibrate_imu_camera into folder dir (created if missing),
+ * each atomically: camchain-imucam.yaml (per camera T_cam_imu, T_cn_cnm1 from cam1 on,
+ * timeshift_cam_imu and the intrinsics used), imu.yaml (Kalibr's imu-*.yaml: the dataset's noise and
+ * the intrinsics in Kalibr's scale-misalignment terms M_accel, M_gyro, A, C_gyro_i) and
+ * results-imucam.txt. Kalibr's IMU frame is the accelerometer triad's where vic's is the gyroscope
+ * triad's: README "Kalibr outputs" gives the mapping. The intrinsics come from the result, else from
+ * the dataset's camera of the same name; the noise from the dataset. VIC_ERROR_INVALID_ARGUMENT when
+ * the dataset has no IMU noise or a camera no intrinsics; VIC_ERROR_IO when a file cannot be written. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_kalibr(const vic_result* result, const vic_dataset* dataset,
+                                                            const char* dir);
+
+/* Diagnostics of the estimate (batch-ml; 0 for other backends and for a ground truth): the corner
+ * noise used (px per axis; estimated by the camera-only check unless VIC_OPT_PIXEL_SIGMA_PX was
+ * set), the spurious corners the camera-only check removed, the frames in the solve and the frames
+ * left out (no usable target pose, or outside the IMU's span). JSON "residuals". */
+VIC_EXPORT double vic_result_pixel_sigma_px(const vic_result* result);
+VIC_EXPORT int vic_result_outliers_removed(const vic_result* result);
+VIC_EXPORT int vic_result_frames_used(const vic_result* result);
+VIC_EXPORT int vic_result_frames_dropped(const vic_result* result);
+/* Inertial residual statistics: RMS per axis of the mean angular-rate error (rad/s) and
+ * specific-force error (m/s^2) over each frame interval, the inertial cost per inertial residual row
+ * and the visual cost per visual residual row (any pointer may be NULL). JSON "residuals". */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_imu_residuals(const vic_result* result,
+                                                             double* gyro_rms_rad_s,
+                                                             double* accel_rms_m_s2,
+                                                             double* imu_normalized_cost,
+                                                             double* visual_normalized_cost);
+
+/* The observability report, one entry per parameter group (estimated or not; JSON "observability"):
+ * its name (owned by the result), dimension, whether it was estimated (0: held fixed), whether the
+ * data determine it, its 1-sigma along its worst-determined direction and the limit above which it
+ * is not observable (both in the group's units, 0 when not estimated), and the motion that would
+ * determine it ("" when observable; owned by the result). Any output may be NULL. A result whose
+ * backend reports no observability has 0 groups. */
+VIC_EXPORT size_t vic_result_group_count(const vic_result* result);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_group(const vic_result* result, size_t index,
+                                                     const char** name, int* dimension, int* estimated,
+                                                     int* observable, double* worst_sigma,
+                                                     double* threshold, const char** missing_motion);
+
+/* The marginal covariance of the estimated parameters: n = vic_result_parameter_count() parameters,
+ * named "group[i]" (e.g. "timeshift[0]", components and units as README "Parameter groups"),
+ * copied row-major into cov[n * n]; capacity (doubles) below n * n gives VIC_ERROR_INVALID_ARGUMENT.
+ * vic_result_parameter_name returns NULL for index >= n. */
+VIC_EXPORT size_t vic_result_parameter_count(const vic_result* result);
+VIC_EXPORT const char* vic_result_parameter_name(const vic_result* result, size_t index);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_parameter_covariance(const vic_result* result, double* cov,
+                                                                    size_t capacity);
+
+/* Quality gates (`vic calibrate --gate NAME=VALUE`). Gate names, with the figure each compares:
+ *   max_sigma_translation_m    largest 1-sigma of p_imu_cam over axes and cameras (m) <= VALUE
+ *   max_sigma_rotation_rad     largest 1-sigma of the rotation over axes and cameras (rad) <= VALUE
+ *   max_sigma_timeshift_s      largest time-shift 1-sigma over cameras (s) <= VALUE
+ *   max_reprojection_rms_px    reprojection RMS (px) <= VALUE
+ *   max_normalized_cost        cost per degree of freedom <= VALUE
+ *   min_timeshift_s            smallest timeshift_cam_imu over cameras (s) >= VALUE
+ *   max_timeshift_s            largest timeshift_cam_imu over cameras (s) <= VALUE
+ *   require_converged          converged (1 or 0) >= VALUE; VALUE 0 or 1
+ * VALUE must be finite, >= 0 for the max_sigma_*, max_reprojection_rms_px and max_normalized_cost
+ * gates. vic_result_check_gate sets *passed (1 or 0) and *actual (the figure; either may be NULL) and
+ * records the check in the result: its JSON then has a "gates" array of {name, limit, actual,
+ * passed}, one per gate name (a later check of a name replaces the earlier), in the order first
+ * checked; the string vic_result_json returned before stays valid until the result is destroyed.
+ * An unknown name or a bad VALUE gives VIC_ERROR_INVALID_ARGUMENT and records nothing. */
+VIC_EXPORT size_t vic_gate_count(void);
+/* Gate names in the order above; NULL for index >= vic_gate_count(). */
+VIC_EXPORT const char* vic_gate_name(size_t index);
+/* VIC_OK if name is a gate and value a valid limit for it, else VIC_ERROR_INVALID_ARGUMENT with the
+ * reason in vic_last_errmsg() (to check a command line before calibrating). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_gate_validate(const char* name, double value);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_check_gate(vic_result* result, const char* name, double value,
+                                                          int* passed, double* actual);
+
 /* ---------------------------------------------------------------------------------------------- */
 /* Simulator                                                                                      */
 /* ---------------------------------------------------------------------------------------------- */
@@ -344,8 +417,39 @@ typedef enum vic_option {
   VIC_OPT_IMU_MODEL = 0,            /* [int] a vic_imu_model; default VIC_IMU_CALIBRATED */
   VIC_OPT_ESTIMATE_TIMESHIFT = 1,   /* [int] 0 or 1; default 1 */
   VIC_OPT_MAX_ITERATIONS = 2,       /* [int] >= 1; default 50 */
-  VIC_OPT_VERBOSE = 3               /* [int] 0 quiet, 1 progress on stderr; default 0 */
+  VIC_OPT_VERBOSE = 3,              /* [int] 0 quiet, 1 progress on stderr; default 0 */
+  VIC_OPT_PIXEL_SIGMA_PX = 4,       /* [double] corner noise (px per axis) > 0, or 0: estimated by the
+                                       camera-only consistency check; default 0 */
+  VIC_OPT_GRAVITY = 5,              /* [double] |g| (m/s^2) > 0; default 9.81 */
+  /* batch-ml model extensions (README "Robust loss and noise scales"): */
+  VIC_OPT_ROBUST_LOSS = 6,          /* [int] a vic_robust_loss on each corner's residual in sigmas;
+                                       default VIC_ROBUST_LOSS_NONE */
+  VIC_OPT_ROBUST_THRESHOLD_SIGMAS = 7, /* [double] the robust loss's threshold k (sigmas) > 0;
+                                       default 3 */
+  VIC_OPT_OUTLIER_REJECTION_SIGMAS = 8, /* [double] the camera-only check removes corners beyond this
+                                       many sigmas before the solve, >= 0 (0: keeps every corner);
+                                       default 5 */
+  VIC_OPT_IMU_NOISE_SCALE = 9,      /* [double] factor > 0 on imu.yaml's white-noise densities (gyro
+                                       and accelerometer noise_density); default 1 */
+  VIC_OPT_BIAS_WALK_SCALE = 10,     /* [double] factor > 0 on imu.yaml's random-walk densities;
+                                       default 1 */
+  VIC_OPT_INITIAL_LINE_DELAY = 11   /* [double] initial (or, when line_delay is not estimated, fixed)
+                                       rolling-shutter line delay (s/row), finite; default 0 (global
+                                       shutter) */
 } vic_option;
+
+/* Robust loss on a corner's normalised residual r = |e| / sigma_px with threshold k
+ * (VIC_OPT_ROBUST_THRESHOLD_SIGMAS): Huber rho = r^2 (r <= k), 2 k r - k^2 (r > k); Cauchy
+ * rho = k^2 ln(1 + r^2 / k^2); solved by iteratively reweighted least squares. */
+typedef enum vic_robust_loss {
+  VIC_ROBUST_LOSS_NONE = 0,
+  VIC_ROBUST_LOSS_HUBER = 1,
+  VIC_ROBUST_LOSS_CAUCHY = 2
+} vic_robust_loss;
+/* The loss's name as the CLI spells it ("none", "huber", "cauchy"); NULL for an unknown value. An
+ * unknown name gives VIC_ERROR_INVALID_ARGUMENT. */
+VIC_EXPORT const char* vic_robust_loss_name(vic_robust_loss loss);
+VIC_EXPORT VIC_NODISCARD vic_status vic_robust_loss_from_name(const char* name, vic_robust_loss* loss);
 
 typedef struct vic_calibrator vic_calibrator;
 
@@ -357,15 +461,56 @@ VIC_EXPORT const char* vic_calibrator_errmsg(const vic_calibrator* calibrator);
 VIC_EXPORT const char* vic_backend_name(vic_backend backend);
 VIC_EXPORT VIC_NODISCARD vic_status vic_backend_from_name(const char* name, vic_backend* backend);
 
-/* Sets an option; a value outside the option's range, or an option of the other value type, gives
- * VIC_ERROR_INVALID_ARGUMENT. (Every option of this version is an integer; set_double exists for the
- * floating-point options to come.) */
+/* Sets an option; a value outside the option's range (NaN and infinities included), or an option of
+ * the other value type, gives VIC_ERROR_INVALID_ARGUMENT. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
                                                            int64_t value);
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_double(vic_calibrator* calibrator,
                                                               vic_option option, double value);
 VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_get_int(const vic_calibrator* calibrator,
                                                            vic_option option, int64_t* value);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_get_double(const vic_calibrator* calibrator,
+                                                              vic_option option, double* value);
+
+/* Parameter groups (the result's observability report names the same groups), in the estimator's
+ * order, starting extrinsic_rotation, extrinsic_translation, gravity_direction, timeshift, then the
+ * IMU intrinsics' groups and the others of README "Parameter groups". Versions may add groups:
+ * enumerate them rather than hard-coding the list. vic_parameter_group_name returns NULL for
+ * index >= vic_parameter_group_count(). */
+VIC_EXPORT size_t vic_parameter_group_count(void);
+VIC_EXPORT const char* vic_parameter_group_name(size_t index);
+
+/* Holds a parameter group fixed at its initial value (it is then not estimated and escapes the
+ * observability check; fixing "timeshift" is VIC_OPT_ESTIMATE_TIMESHIFT = 0). An unknown name gives
+ * VIC_ERROR_INVALID_ARGUMENT with the list of names. vic_calibrator_free_group undoes it;
+ * vic_calibrator_group_fixed reads it. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_fix_group(vic_calibrator* calibrator, const char* name);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_free_group(vic_calibrator* calibrator, const char* name);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_group_fixed(const vic_calibrator* calibrator,
+                                                               const char* name, int* fixed);
+
+/* Estimates a parameter group in addition to those the IMU model (VIC_OPT_IMU_MODEL) and the
+ * defaults estimate, e.g. "line_delay", "camera_intrinsics", or "gyro_scale" alone with the
+ * calibrated IMU model (batch-ml; the group then passes the observability check like the others).
+ * A group also held fixed (vic_calibrator_fix_group) stays fixed. An unknown name gives
+ * VIC_ERROR_INVALID_ARGUMENT with the list of names. vic_calibrator_unestimate_group undoes it;
+ * vic_calibrator_group_extra reads it (1: requested by vic_calibrator_estimate_group). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_estimate_group(vic_calibrator* calibrator, const char* name);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_unestimate_group(vic_calibrator* calibrator,
+                                                                    const char* name);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_group_extra(const vic_calibrator* calibrator,
+                                                               const char* name, int* extra);
+
+/* Initial values (and the values a fixed group keeps). T_cam_imu: 16 doubles row-major, a rigid
+ * transform (orthonormal rotation with det +1 within 1e-6, last row 0 0 0 1), else
+ * VIC_ERROR_BAD_INPUT; NULL clears it (the rotation then comes from the initialisation and the
+ * translation is 0). timeshift_cam_imu (s) must be finite; vic_calibrator_clear_initial_timeshift
+ * returns to the initialisation's estimate (0 when the shift is not estimated). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_initial_T_cam_imu(vic_calibrator* calibrator,
+                                                                         const double T_cam_imu[16]);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_set_initial_timeshift(vic_calibrator* calibrator,
+                                                                         double timeshift_cam_imu);
+VIC_EXPORT VIC_NODISCARD vic_status vic_calibrator_clear_initial_timeshift(vic_calibrator* calibrator);
 
 /* Calibrates the dataset. On success *result is a new result the caller destroys; on failure it is
  * NULL and the calibrator's message says why (VIC_ERROR_NOT_OBSERVABLE names the parameter group). */
@@ -513,8 +658,10 @@ VIC_EXPORT size_t vic_detect_num_counts(void);
 /* Detects the target in every image of camera `camera` of a dataset loaded from a folder (the
  * images its mav0/camN/data.csv names, in mav0/camN/data/) and replaces the camera's frames with
  * the detections; when corners_csv is not NULL they are also written to that file atomically (`vic
- * detect` gives mav0/camN/corners.csv). When the camera has frames already (its corners.csv was
- * loaded) and redetect is 0, they are kept: nothing is detected or written. Frames run in parallel
+ * detect` gives mav0/camN/corners.csv), and with NULL they stay in memory only: nothing is written
+ * and the dataset's folder is left as it is (`vic calibrate --redetect` detects this way). When the
+ * camera has frames already (its corners.csv was loaded) and redetect is 0, they are kept: nothing
+ * is detected or written. Frames run in parallel
  * on `threads` threads (0: one per core); the result does not depend on their number. counts, when
  * not NULL, receives the first min(n_counts, VIC_DETECT_NUM_COUNTS) counts of vic_detect_count.
  * Errors (the dataset then unchanged, nothing written): VIC_ERROR_BAD_INPUT "FILE: reason" for the
@@ -525,6 +672,84 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_detect_dataset(vic_dataset* dataset, siz
                                                        int redetect, int threads,
                                                        const char* corners_csv, size_t n_counts,
                                                        size_t* counts);
+
+/* Progress of a detection: images done so far out of images_total, images_done increasing, the
+ * last call with images_done == images_total when every image was read. It is called on the thread
+ * that called vic_detect_dataset_with_progress (the workers only count), not for a camera whose
+ * corners are kept, and must not call into the dataset being detected. */
+typedef void (*vic_detect_progress_fn)(void* user, size_t images_done, size_t images_total);
+
+/* vic_detect_dataset with progress: progress(user, done, total), when not NULL, after images are
+ * done (as often as once per image). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_detect_dataset_with_progress(
+    vic_dataset* dataset, size_t camera, int redetect, int threads, const char* corners_csv,
+    vic_detect_progress_fn progress, void* user, size_t n_counts, size_t* counts);
+
+/* The images camera `camera`'s mav0/camN/data.csv names (0 without data.csv, or for an invalid
+ * dataset or camera). A camera with images and no frames (no corners.csv) is one to detect. */
+VIC_EXPORT size_t vic_dataset_image_count(const vic_dataset* dataset, size_t camera);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Diagnosis                                                                                      */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* `vic diagnose`: fits a base model (batch-ml) to the first 70 % of the frames' time span, tests
+ * every effect of the vocabulary against it (names as in conventions.md: "timeshift", "gyro_scale",
+ * "gyro_misalignment", "gyro_g_sensitivity", "accel_scale", "accel_misalignment", "rolling_shutter",
+ * "camera_intrinsics", "imu_noise_scale", "bias_instability", "outliers"), Holm-corrected at a
+ * family-wise level, adds the strongest significant effect and refits while one remains (greedy
+ * forward selection), and measures base and extended model on the last 30 %. The handle holds the
+ * whole diagnosis; its strings live as long as the handle. Thread safety as for every handle. */
+typedef struct vic_diagnosis vic_diagnosis;
+
+/* Diagnoses the dataset (needs camera 0's frames, the IMU and its noise model). base_model: NULL or
+ * "" for "calibrated-no-timeshift" (Hol 2010's model), else an IMU model name, optionally with
+ * "-no-timeshift". family_alpha: the family-wise error rate of each selection step in (0, 1), or 0
+ * for the default 0.01. On success *diagnosis is a new handle the caller destroys; on failure NULL
+ * and vic_last_errmsg() says why: VIC_ERROR_INVALID_ARGUMENT (unknown model, alpha out of range),
+ * VIC_ERROR_BAD_INPUT (unusable data, fewer than 20 frames), VIC_ERROR_NOT_OBSERVABLE or
+ * VIC_ERROR_DIVERGED (the base fit failed). Deterministic. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_diagnose(const vic_dataset* dataset, const char* base_model,
+                                                 double family_alpha, vic_diagnosis** diagnosis);
+VIC_EXPORT void vic_diagnosis_destroy(vic_diagnosis* diagnosis);
+VIC_EXPORT const char* vic_diagnosis_errmsg(const vic_diagnosis* diagnosis);
+
+/* The object `vic diagnose --json` prints (conventions.md "Diagnosis"), owned by the handle; NULL
+ * on failure. */
+VIC_EXPORT const char* vic_diagnosis_json(const vic_diagnosis* diagnosis);
+/* The base and extended model names ("calibrated-no-timeshift", "calibrated+timeshift"); NULL for
+ * a NULL handle. */
+VIC_EXPORT const char* vic_diagnosis_base_model(const vic_diagnosis* diagnosis);
+VIC_EXPORT const char* vic_diagnosis_extended_model(const vic_diagnosis* diagnosis);
+/* 1 when no effect is significant against the base model, 0 when one is, -1 for a NULL handle. */
+VIC_EXPORT int vic_diagnosis_consistent(const vic_diagnosis* diagnosis);
+/* The first effect added (NULL when consistent or for a NULL handle), and every effect added in
+ * the order added (index < vic_diagnosis_cause_count; NULL for an index out of range). */
+VIC_EXPORT const char* vic_diagnosis_cause(const vic_diagnosis* diagnosis);
+VIC_EXPORT size_t vic_diagnosis_cause_count(const vic_diagnosis* diagnosis);
+VIC_EXPORT const char* vic_diagnosis_cause_at(const vic_diagnosis* diagnosis, size_t index);
+
+/* The tests against the base model, ranked (strongest evidence first). Any out-pointer may be NULL.
+ * significant: 1 when the Holm-adjusted p-value is <= the family-wise level. */
+VIC_EXPORT size_t vic_diagnosis_effect_count(const vic_diagnosis* diagnosis);
+VIC_EXPORT VIC_NODISCARD vic_status vic_diagnosis_effect(const vic_diagnosis* diagnosis, size_t index,
+                                                         const char** name, double* statistic,
+                                                         int* dof, double* p_value,
+                                                         double* p_adjusted, int* significant);
+/* The effect's estimate and its 1-sigma (units of the effect's parameter group; NaN where the test
+ * gives no sigma): copies min(capacity, count) values into each array that is not NULL and sets
+ * *count (may be NULL) to the number of components (0 when the test gives no estimate). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_diagnosis_effect_estimate(const vic_diagnosis* diagnosis,
+                                                                  size_t index, size_t capacity,
+                                                                  double* estimate, double* sigma,
+                                                                  size_t* count);
+/* The gain on the validation part: normalised cost and reprojection RMS (px) of the base and the
+ * extended model, each with its calibration fixed. Any pointer may be NULL. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_diagnosis_gain(const vic_diagnosis* diagnosis,
+                                                       double* validation_cost_base,
+                                                       double* validation_cost_extended,
+                                                       double* validation_rms_px_base,
+                                                       double* validation_rms_px_extended);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -62,6 +62,9 @@ struct ResultDeleter {
 struct CalibratorDeleter {
   void operator()(vic_calibrator* calibrator) const noexcept { vic_calibrator_destroy(calibrator); }
 };
+struct NoiseResultDeleter {
+  void operator()(vic_noise_result* result) const noexcept { vic_noise_result_destroy(result); }
+};
 
 }  // namespace detail
 
@@ -92,6 +95,16 @@ inline vic_backend backend_from_name(const std::string& name) {
   vic_backend backend = VIC_BACKEND_BATCH_ML;
   detail::check_last(vic_backend_from_name(name.c_str(), &backend));
   return backend;
+}
+inline std::string robust_loss_name(vic_robust_loss loss) {
+  const char* name = vic_robust_loss_name(loss);
+  if (name == nullptr) throw StatusError(VIC_ERROR_INVALID_ARGUMENT, "unknown robust loss value");
+  return name;
+}
+inline vic_robust_loss robust_loss_from_name(const std::string& name) {
+  vic_robust_loss loss = VIC_ROBUST_LOSS_NONE;
+  detail::check_last(vic_robust_loss_from_name(name.c_str(), &loss));
+  return loss;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -270,6 +283,53 @@ struct Sigmas {
   double timeshift_s = 0.0;
 };
 
+struct ImuResiduals {
+  double gyro_rms_rad_s = 0.0;          // per axis, of the mean rate error over each frame interval
+  double accel_rms_m_s2 = 0.0;          // per axis, of the mean specific-force error
+  double imu_normalized_cost = 0.0;     // inertial cost per inertial residual row
+  double visual_normalized_cost = 0.0;  // visual cost per visual residual row
+};
+
+// One parameter group of the observability report.
+struct GroupReport {
+  std::string name;
+  int dimension = 0;
+  bool estimated = false;
+  bool observable = true;
+  double worst_sigma = 0.0;    // 1-sigma along the worst-determined direction (group units)
+  double threshold = 0.0;      // worst_sigma above it: not observable
+  std::string missing_motion;  // "" when observable
+};
+
+// The marginal covariance of the estimated parameters, row-major n x n.
+struct ParameterCovariance {
+  std::vector<std::string> names;  // "group[i]"
+  std::vector<double> covariance;
+};
+
+// The outcome of one quality gate.
+struct GateOutcome {
+  bool passed = false;
+  double actual = 0.0;
+};
+
+// Every quality gate's name (vic.h "Quality gates").
+inline std::vector<std::string> gate_names() {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < vic_gate_count(); ++i) names.emplace_back(vic_gate_name(i));
+  return names;
+}
+// Throws StatusError(VIC_ERROR_INVALID_ARGUMENT) unless name is a gate and limit valid for it.
+inline void validate_gate(const std::string& name, double limit) {
+  detail::check_last(vic_gate_validate(name.c_str(), limit));
+}
+// Every parameter group's name, as vic_calibrator_fix_group takes them.
+inline std::vector<std::string> parameter_group_names() {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < vic_parameter_group_count(); ++i) names.emplace_back(vic_parameter_group_name(i));
+  return names;
+}
+
 class ResultHandle {
  public:
   ResultHandle() = default;  // holds nothing
@@ -332,6 +392,56 @@ class ResultHandle {
     double cost = 0.0;
     check(vic_result_residuals(get(), nullptr, &cost));
     return cost;
+  }
+  double pixel_sigma_px() const { return vic_result_pixel_sigma_px(get()); }
+  int outliers_removed() const { return vic_result_outliers_removed(get()); }
+  int frames_used() const { return vic_result_frames_used(get()); }
+  int frames_dropped() const { return vic_result_frames_dropped(get()); }
+  ImuResiduals imu_residuals() const {
+    ImuResiduals r;
+    check(vic_result_imu_residuals(get(), &r.gyro_rms_rad_s, &r.accel_rms_m_s2, &r.imu_normalized_cost,
+                                   &r.visual_normalized_cost));
+    return r;
+  }
+  std::vector<GroupReport> observability() const {
+    std::vector<GroupReport> groups;
+    const size_t n = vic_result_group_count(get());
+    for (size_t i = 0; i < n; ++i) {
+      GroupReport g;
+      const char* name = nullptr;
+      const char* missing_motion = nullptr;
+      int estimated = 0;
+      int observable = 0;
+      check(vic_result_group(get(), i, &name, &g.dimension, &estimated, &observable, &g.worst_sigma, &g.threshold,
+                             &missing_motion));
+      g.name = name;
+      g.missing_motion = missing_motion;
+      g.estimated = estimated != 0;
+      g.observable = observable != 0;
+      groups.push_back(std::move(g));
+    }
+    return groups;
+  }
+  ParameterCovariance parameter_covariance() const {
+    ParameterCovariance p;
+    const size_t n = vic_result_parameter_count(get());
+    for (size_t i = 0; i < n; ++i) p.names.push_back(checked(vic_result_parameter_name(get(), i)));
+    p.covariance.resize(n * n);
+    check(vic_result_parameter_covariance(get(), p.covariance.data(), p.covariance.size()));
+    return p;
+  }
+
+  // Checks a quality gate (recorded in the result's JSON "gates").
+  GateOutcome check_gate(const std::string& name, double limit) {
+    GateOutcome outcome;
+    int passed = 0;
+    check(vic_result_check_gate(get(), name.c_str(), limit, &passed, &outcome.actual));
+    outcome.passed = passed != 0;
+    return outcome;
+  }
+  // Writes camchain-imucam.yaml, imu.yaml and results-imucam.txt into dir.
+  void write_kalibr(const DatasetHandle& dataset, const std::string& dir) const {
+    check(vic_result_write_kalibr(get(), dataset.get(), dir.c_str()));
   }
 
   // The result object of `vic calibrate --json`.
@@ -405,6 +515,46 @@ class CalibratorHandle {
   void set_estimate_timeshift(bool estimate) { set_int(VIC_OPT_ESTIMATE_TIMESHIFT, estimate ? 1 : 0); }
   void set_max_iterations(int iterations) { set_int(VIC_OPT_MAX_ITERATIONS, iterations); }
   void set_verbose(bool verbose) { set_int(VIC_OPT_VERBOSE, verbose ? 1 : 0); }
+  double get_double(vic_option option) const {
+    double value = 0.0;
+    check(vic_calibrator_get_double(get(), option, &value));
+    return value;
+  }
+  // Corner noise in px per axis; 0: estimated.
+  void set_pixel_sigma_px(double sigma) { set_double(VIC_OPT_PIXEL_SIGMA_PX, sigma); }
+  void set_gravity(double gravity) { set_double(VIC_OPT_GRAVITY, gravity); }
+  // batch-ml model extensions (vic.h VIC_OPT_ROBUST_LOSS ... VIC_OPT_INITIAL_LINE_DELAY).
+  void set_robust_loss(vic_robust_loss loss) { set_int(VIC_OPT_ROBUST_LOSS, loss); }
+  void set_robust_threshold_sigmas(double sigmas) { set_double(VIC_OPT_ROBUST_THRESHOLD_SIGMAS, sigmas); }
+  void set_outlier_rejection_sigmas(double sigmas) { set_double(VIC_OPT_OUTLIER_REJECTION_SIGMAS, sigmas); }
+  void set_imu_noise_scale(double scale) { set_double(VIC_OPT_IMU_NOISE_SCALE, scale); }
+  void set_bias_walk_scale(double scale) { set_double(VIC_OPT_BIAS_WALK_SCALE, scale); }
+  void set_initial_line_delay(double line_delay) { set_double(VIC_OPT_INITIAL_LINE_DELAY, line_delay); }
+
+  // Parameter groups by name (parameter_group_names()).
+  void fix_group(const std::string& name) { check(vic_calibrator_fix_group(get(), name.c_str())); }
+  void free_group(const std::string& name) { check(vic_calibrator_free_group(get(), name.c_str())); }
+  bool group_fixed(const std::string& name) const {
+    int fixed = 0;
+    check(vic_calibrator_group_fixed(get(), name.c_str(), &fixed));
+    return fixed != 0;
+  }
+  // Groups estimated beyond the IMU model's (vic_calibrator_estimate_group).
+  void estimate_group(const std::string& name) { check(vic_calibrator_estimate_group(get(), name.c_str())); }
+  void unestimate_group(const std::string& name) { check(vic_calibrator_unestimate_group(get(), name.c_str())); }
+  bool group_extra(const std::string& name) const {
+    int extra = 0;
+    check(vic_calibrator_group_extra(get(), name.c_str(), &extra));
+    return extra != 0;
+  }
+  // Initial values; std::nullopt returns to the initialisation's.
+  void set_initial_T_cam_imu(const std::optional<Matrix4>& T_cam_imu) {
+    check(vic_calibrator_set_initial_T_cam_imu(get(), T_cam_imu ? T_cam_imu->data() : nullptr));
+  }
+  void set_initial_timeshift(const std::optional<double>& timeshift_cam_imu) {
+    check(timeshift_cam_imu ? vic_calibrator_set_initial_timeshift(get(), *timeshift_cam_imu)
+                            : vic_calibrator_clear_initial_timeshift(get()));
+  }
 
   ResultHandle run(const DatasetHandle& dataset) {
     vic_result* result = nullptr;
@@ -417,6 +567,228 @@ class CalibratorHandle {
     detail::check(status, get() != nullptr ? vic_calibrator_errmsg(get()) : vic_last_errmsg());
   }
   std::unique_ptr<vic_calibrator, detail::CalibratorDeleter> handle_;
+};
+
+// ------------------------------------------------------------------------------------------------
+// IMU noise identification
+// ------------------------------------------------------------------------------------------------
+
+// Kalibr's imu.yaml keys (the worst axis of each triad) and the measured sample rate.
+struct KalibrImuNoise {
+  double gyroscope_noise_density = 0.0;
+  double gyroscope_random_walk = 0.0;
+  double accelerometer_noise_density = 0.0;
+  double accelerometer_random_walk = 0.0;
+  double update_rate = 0.0;
+};
+
+// One parameter of one axis with its 95 % interval (NaN bounds when the parameter has none).
+struct NoiseValue {
+  double value = 0.0;
+  double ci95_low = 0.0;
+  double ci95_high = 0.0;
+};
+
+// The Allan curves of one axis (tau_count values each).
+struct AllanCurves {
+  std::vector<double> tau;
+  std::vector<double> adev;
+  std::vector<double> adev_ci95_low;
+  std::vector<double> adev_ci95_high;
+  std::vector<double> fit_adev;
+  std::vector<double> model_adev;
+};
+
+class NoiseResultHandle {
+ public:
+  NoiseResultHandle() = default;  // holds nothing
+  explicit NoiseResultHandle(vic_noise_result* owned) noexcept : handle_(owned) {}
+
+  // From a dataset's IMU samples, or from a dataset folder / EuRoC IMU CSV.
+  static NoiseResultHandle identify(const DatasetHandle& dataset) {
+    vic_noise_result* result = nullptr;
+    detail::check_last(vic_noise_identify(dataset.get(), &result));
+    return NoiseResultHandle(result);
+  }
+  static NoiseResultHandle identify_path(const std::string& path) {
+    vic_noise_result* result = nullptr;
+    detail::check_last(vic_noise_identify_path(path.c_str(), &result));
+    return NoiseResultHandle(result);
+  }
+
+  vic_noise_result* get() const noexcept { return handle_.get(); }
+  vic_noise_result* release() noexcept { return handle_.release(); }
+  explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
+
+  KalibrImuNoise kalibr() const {
+    KalibrImuNoise k;
+    check(vic_noise_result_kalibr(get(), &k.gyroscope_noise_density, &k.gyroscope_random_walk,
+                                  &k.accelerometer_noise_density, &k.accelerometer_random_walk, &k.update_rate));
+    return k;
+  }
+  NoiseValue axis(vic_noise_sensor sensor, int axis, vic_noise_parameter parameter) const {
+    NoiseValue v;
+    check(vic_noise_result_axis(get(), sensor, axis, parameter, &v.value, &v.ci95_low, &v.ci95_high));
+    return v;
+  }
+  int worst_axis(vic_noise_sensor sensor, vic_noise_parameter parameter) const {
+    int axis = 0;
+    check(vic_noise_result_worst_axis(get(), sensor, parameter, &axis));
+    return axis;
+  }
+  size_t tau_count() const { return vic_noise_result_tau_count(get()); }
+  AllanCurves allan(vic_noise_sensor sensor, int axis) const {
+    AllanCurves curves;
+    const size_t n = tau_count();
+    for (std::vector<double>* v : {&curves.tau, &curves.adev, &curves.adev_ci95_low, &curves.adev_ci95_high,
+                                   &curves.fit_adev, &curves.model_adev}) {
+      v->resize(n);
+    }
+    check(vic_noise_result_allan(get(), sensor, axis, curves.tau.data(), curves.adev.data(),
+                                 curves.adev_ci95_low.data(), curves.adev_ci95_high.data(), curves.fit_adev.data(),
+                                 curves.model_adev.data()));
+    return curves;
+  }
+  std::vector<std::string> warnings() const {
+    std::vector<std::string> out;
+    const size_t n = vic_noise_result_warning_count(get());
+    for (size_t i = 0; i < n; ++i) out.push_back(checked(vic_noise_result_warning(get(), i)));
+    return out;
+  }
+  // The object of `vic noise --json`, and Kalibr's imu.yaml text.
+  std::string json() const { return checked(vic_noise_result_json(get())); }
+  std::string imu_yaml() const { return checked(vic_noise_result_imu_yaml(get())); }
+  void write_imu_yaml(const std::string& path) const { check(vic_noise_result_write_imu_yaml(get(), path.c_str())); }
+
+ private:
+  const char* message() const { return get() != nullptr ? vic_noise_result_errmsg(get()) : vic_last_errmsg(); }
+  void check(vic_status status) const { detail::check(status, message()); }
+  // NULL from a string getter: an empty handle or index (VIC_ERROR_INVALID_ARGUMENT) or a failure to
+  // build the text (VIC_ERROR_INTERNAL; the message tells).
+  std::string checked(const char* text) const {
+    if (text == nullptr) {
+      throw StatusError(get() == nullptr ? VIC_ERROR_INVALID_ARGUMENT : VIC_ERROR_INTERNAL, message());
+    }
+    return text;
+  }
+  std::unique_ptr<vic_noise_result, detail::NoiseResultDeleter> handle_;
+};
+
+// ------------------------------------------------------------------------------------------------
+// Target detection
+// ------------------------------------------------------------------------------------------------
+
+// The target's number of point ids (0 without a target).
+inline size_t target_point_count(const DatasetHandle& dataset) { return vic_target_point_count(dataset.get()); }
+
+// Detects the target in one 8-bit grey image of camera `camera` (height rows of `stride` bytes, the
+// camera's resolution); the points in increasing id order (none when not found or rejected).
+inline FramePoints detect_image(const DatasetHandle& dataset, size_t camera, const uint8_t* gray, int width,
+                                int height, size_t stride) {
+  const size_t capacity = vic_target_point_count(dataset.get());
+  FramePoints points;
+  points.point_ids.resize(capacity);
+  points.uv.resize(2 * capacity);
+  points.p_target.resize(3 * capacity);
+  size_t n = 0;
+  const vic_status status = vic_detect_image(dataset.get(), camera, gray, width, height, stride, capacity,
+                                             points.point_ids.data(), points.uv.data(), points.p_target.data(), &n);
+  detail::check(status, dataset ? vic_dataset_errmsg(dataset.get()) : vic_last_errmsg());
+  points.point_ids.resize(n);
+  points.uv.resize(2 * n);
+  points.p_target.resize(3 * n);
+  return points;
+}
+
+// The counts of vic_detect_dataset, indexed by vic_detect_count.
+struct DetectCounts {
+  std::array<size_t, VIC_DETECT_NUM_COUNTS> counts{};
+  size_t operator[](vic_detect_count which) const { return counts.at(static_cast<size_t>(which)); }
+};
+
+// Detects the target in every image of camera `camera` and replaces its frames (see vic.h);
+// corners_csv "" writes no file; threads 0: one per core.
+inline DetectCounts detect_dataset(DatasetHandle& dataset, size_t camera, bool redetect = false, int threads = 0,
+                                   const std::string& corners_csv = "") {
+  DetectCounts counts;
+  const vic_status status = vic_detect_dataset(dataset.get(), camera, redetect ? 1 : 0, threads,
+                                               detail::c_str_or_null(corners_csv), counts.counts.size(),
+                                               counts.counts.data());
+  detail::check(status, dataset ? vic_dataset_errmsg(dataset.get()) : vic_last_errmsg());
+  return counts;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Diagnosis
+// ------------------------------------------------------------------------------------------------
+
+// One test of vic_diagnosis_effect with its estimate and 1-sigma (NaN where none).
+struct DiagnosisEffect {
+  std::string name;
+  double statistic = 0.0;
+  int dof = 0;
+  double p_value = 1.0;
+  double p_adjusted = 1.0;
+  bool significant = false;
+  std::vector<double> estimate;
+  std::vector<double> sigma;
+};
+
+class DiagnosisHandle {
+ public:
+  // vic_diagnose; base_model "" for the default, family_alpha 0 for the default.
+  static DiagnosisHandle run(const DatasetHandle& dataset, const std::string& base_model = "",
+                             double family_alpha = 0.0) {
+    vic_diagnosis* d = nullptr;
+    detail::check_last(vic_diagnose(dataset.get(), detail::c_str_or_null(base_model), family_alpha, &d));
+    return DiagnosisHandle(d);
+  }
+  vic_diagnosis* get() const { return handle_.get(); }
+
+  std::string json() const {
+    const char* text = vic_diagnosis_json(get());
+    if (text == nullptr) detail::check(VIC_ERROR_INTERNAL, vic_diagnosis_errmsg(get()));
+    return text;
+  }
+  std::string base_model() const { return vic_diagnosis_base_model(get()); }
+  std::string extended_model() const { return vic_diagnosis_extended_model(get()); }
+  bool consistent() const { return vic_diagnosis_consistent(get()) == 1; }
+  std::vector<std::string> causes() const {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < vic_diagnosis_cause_count(get()); ++i) names.emplace_back(vic_diagnosis_cause_at(get(), i));
+    return names;
+  }
+  std::vector<DiagnosisEffect> effects() const {
+    std::vector<DiagnosisEffect> out(vic_diagnosis_effect_count(get()));
+    for (size_t i = 0; i < out.size(); ++i) {
+      const char* name = nullptr;
+      int significant = 0;
+      DiagnosisEffect& e = out[i];
+      check(vic_diagnosis_effect(get(), i, &name, &e.statistic, &e.dof, &e.p_value, &e.p_adjusted, &significant));
+      e.name = name;
+      e.significant = significant != 0;
+      size_t n = 0;
+      check(vic_diagnosis_effect_estimate(get(), i, 0, nullptr, nullptr, &n));
+      e.estimate.resize(n);
+      e.sigma.resize(n);
+      check(vic_diagnosis_effect_estimate(get(), i, n, e.estimate.data(), e.sigma.data(), &n));
+    }
+    return out;
+  }
+  // validation cost and reprojection RMS (px) of base and extended model.
+  std::array<double, 4> gain() const {
+    std::array<double, 4> g{};
+    check(vic_diagnosis_gain(get(), &g[0], &g[1], &g[2], &g[3]));
+    return g;
+  }
+
+ private:
+  explicit DiagnosisHandle(vic_diagnosis* d) : handle_(d) {}
+  void check(vic_status status) const { detail::check(status, vic_diagnosis_errmsg(get())); }
+  struct Deleter {
+    void operator()(vic_diagnosis* d) const noexcept { vic_diagnosis_destroy(d); }
+  };
+  std::unique_ptr<vic_diagnosis, Deleter> handle_;
 };
 
 }  // namespace vic

@@ -1,8 +1,12 @@
 // vic_calibrator: a backend and its options; runs the estimator on a dataset (vic.h "Calibration").
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <cmath>
 #include <limits>
 #include <string>
 
 #include "capi/handles.hpp"
+#include "estimate/parameter_groups.hpp"
 
 using vic::capi::guard;
 using vic::capi::require_non_null;
@@ -22,9 +26,65 @@ void require_range(const char* function, const char* option, int64_t value, int6
   }
 }
 
+void require_finite_at_least(const char* function, const char* option, double value, double low, bool inclusive) {
+  if (!std::isfinite(value) || value < low || (!inclusive && value == low)) {
+    throw_invalid_argument(function, std::string(option) + " = " + std::to_string(value) + " must be finite and " +
+                                         (inclusive ? ">= " : "> ") + std::to_string(low));
+  }
+}
+
+// The group named `name` (parameter_groups.hpp's names; every group the engine defines).
+vic::ParamGroup group_of(const char* function, const char* name) {
+  require_non_null(function, name, "name");
+  std::string known;
+  for (int g = 0; g < vic::kNumParamGroups; ++g) {
+    const vic::ParamGroup group = static_cast<vic::ParamGroup>(g);
+    if (std::string(name) == vic::param_group_name(group)) return group;
+    known += (g > 0 ? ", " : "") + std::string(vic::param_group_name(group));
+  }
+  throw_invalid_argument(function, std::string("unknown parameter group '") + name + "' (expected one of " + known + ")");
+}
+
+using RobustLoss = vic::CalibrationOptions::RobustLoss;
+
+RobustLoss robust_loss_of(vic_robust_loss loss) {
+  return loss == VIC_ROBUST_LOSS_HUBER ? RobustLoss::kHuber
+         : loss == VIC_ROBUST_LOSS_CAUCHY ? RobustLoss::kCauchy
+                                          : RobustLoss::kNone;
+}
+
+vic_robust_loss robust_loss_enum(RobustLoss loss) {
+  return loss == RobustLoss::kHuber ? VIC_ROBUST_LOSS_HUBER
+         : loss == RobustLoss::kCauchy ? VIC_ROBUST_LOSS_CAUCHY
+                                       : VIC_ROBUST_LOSS_NONE;
+}
+
 }  // namespace
 
 extern "C" {
+
+const char* vic_robust_loss_name(vic_robust_loss loss) {
+  switch (loss) {
+    case VIC_ROBUST_LOSS_NONE: return "none";
+    case VIC_ROBUST_LOSS_HUBER: return "huber";
+    case VIC_ROBUST_LOSS_CAUCHY: return "cauchy";
+  }
+  return nullptr;
+}
+
+vic_status vic_robust_loss_from_name(const char* name, vic_robust_loss* loss) {
+  return guard(nullptr, __func__, [&](const char* fn) {
+    require_non_null(fn, name, "name");
+    require_non_null(fn, loss, "loss");
+    for (const vic_robust_loss candidate : {VIC_ROBUST_LOSS_NONE, VIC_ROBUST_LOSS_HUBER, VIC_ROBUST_LOSS_CAUCHY}) {
+      if (std::string(name) == vic_robust_loss_name(candidate)) {
+        *loss = candidate;
+        return;
+      }
+    }
+    throw_invalid_argument(fn, std::string("unknown robust loss '") + name + "' (expected none, huber or cauchy)");
+  });
+}
 
 vic_status vic_calibrator_create(vic_backend backend, vic_calibrator** calibrator) {
   return guard(nullptr, __func__, [&](const char* fn) {
@@ -66,6 +126,19 @@ vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
         require_range(fn, "VIC_OPT_VERBOSE", value, 0, 1);
         options.verbose = static_cast<int>(value);
         return;
+      case VIC_OPT_ROBUST_LOSS:
+        require_range(fn, "VIC_OPT_ROBUST_LOSS", value, VIC_ROBUST_LOSS_NONE, VIC_ROBUST_LOSS_CAUCHY);
+        options.robust_loss = robust_loss_of(static_cast<vic_robust_loss>(value));
+        return;
+      case VIC_OPT_PIXEL_SIGMA_PX:
+      case VIC_OPT_GRAVITY:
+      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:
+      case VIC_OPT_OUTLIER_REJECTION_SIGMAS:
+      case VIC_OPT_IMU_NOISE_SCALE:
+      case VIC_OPT_BIAS_WALK_SCALE:
+      case VIC_OPT_INITIAL_LINE_DELAY:
+        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
+                                       " is a floating-point option (vic_calibrator_set_double)");
     }
     throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
   });
@@ -74,9 +147,148 @@ vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
 vic_status vic_calibrator_set_double(vic_calibrator* calibrator, vic_option option, double value) {
   return guard(slot_of(calibrator), __func__, [&](const char* fn) {
     require_non_null(fn, calibrator, "calibrator");
-    // Every option of this version is an integer.
-    throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
-                                   " is not a floating-point option");
+    vic::CalibrationOptions& options = calibrator->options;
+    switch (option) {
+      case VIC_OPT_PIXEL_SIGMA_PX:
+        require_finite_at_least(fn, "VIC_OPT_PIXEL_SIGMA_PX", value, 0.0, true);
+        options.pixel_sigma_px = value;
+        return;
+      case VIC_OPT_GRAVITY:
+        require_finite_at_least(fn, "VIC_OPT_GRAVITY", value, 0.0, false);
+        options.gravity = value;
+        return;
+      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:
+        require_finite_at_least(fn, "VIC_OPT_ROBUST_THRESHOLD_SIGMAS", value, 0.0, false);
+        options.robust_threshold_sigmas = value;
+        return;
+      case VIC_OPT_OUTLIER_REJECTION_SIGMAS:
+        require_finite_at_least(fn, "VIC_OPT_OUTLIER_REJECTION_SIGMAS", value, 0.0, true);
+        options.outlier_rejection_sigmas = value;
+        return;
+      case VIC_OPT_IMU_NOISE_SCALE:
+        require_finite_at_least(fn, "VIC_OPT_IMU_NOISE_SCALE", value, 0.0, false);
+        options.imu_noise_scale = value;
+        return;
+      case VIC_OPT_BIAS_WALK_SCALE:
+        require_finite_at_least(fn, "VIC_OPT_BIAS_WALK_SCALE", value, 0.0, false);
+        options.bias_walk_scale = value;
+        return;
+      case VIC_OPT_INITIAL_LINE_DELAY:
+        if (!std::isfinite(value)) throw_invalid_argument(fn, "VIC_OPT_INITIAL_LINE_DELAY must be finite");
+        options.initial_line_delay = value;
+        return;
+      case VIC_OPT_IMU_MODEL:
+      case VIC_OPT_ESTIMATE_TIMESHIFT:
+      case VIC_OPT_MAX_ITERATIONS:
+      case VIC_OPT_VERBOSE:
+      case VIC_OPT_ROBUST_LOSS:
+        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
+                                       " is an integer option (vic_calibrator_set_int)");
+    }
+    throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
+  });
+}
+
+vic_status vic_calibrator_get_double(const vic_calibrator* calibrator, vic_option option, double* value) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    require_non_null(fn, value, "value");
+    switch (option) {
+      case VIC_OPT_PIXEL_SIGMA_PX: *value = calibrator->options.pixel_sigma_px; return;
+      case VIC_OPT_GRAVITY: *value = calibrator->options.gravity; return;
+      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS: *value = calibrator->options.robust_threshold_sigmas; return;
+      case VIC_OPT_OUTLIER_REJECTION_SIGMAS: *value = calibrator->options.outlier_rejection_sigmas; return;
+      case VIC_OPT_IMU_NOISE_SCALE: *value = calibrator->options.imu_noise_scale; return;
+      case VIC_OPT_BIAS_WALK_SCALE: *value = calibrator->options.bias_walk_scale; return;
+      case VIC_OPT_INITIAL_LINE_DELAY: *value = calibrator->options.initial_line_delay.value_or(0.0); return;
+      case VIC_OPT_IMU_MODEL:
+      case VIC_OPT_ESTIMATE_TIMESHIFT:
+      case VIC_OPT_MAX_ITERATIONS:
+      case VIC_OPT_VERBOSE:
+      case VIC_OPT_ROBUST_LOSS:
+        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
+                                       " is an integer option (vic_calibrator_get_int)");
+    }
+    throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
+  });
+}
+
+vic_status vic_calibrator_fix_group(vic_calibrator* calibrator, const char* name) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    calibrator->options.fixed_groups |= vic::param_group_bit(group_of(fn, name));
+  });
+}
+
+vic_status vic_calibrator_free_group(vic_calibrator* calibrator, const char* name) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    calibrator->options.fixed_groups &= ~vic::param_group_bit(group_of(fn, name));
+  });
+}
+
+vic_status vic_calibrator_group_fixed(const vic_calibrator* calibrator, const char* name, int* fixed) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    require_non_null(fn, fixed, "fixed");
+    *fixed = (calibrator->options.fixed_groups & vic::param_group_bit(group_of(fn, name))) != 0 ? 1 : 0;
+  });
+}
+
+vic_status vic_calibrator_estimate_group(vic_calibrator* calibrator, const char* name) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    calibrator->options.extra_groups |= vic::param_group_bit(group_of(fn, name));
+  });
+}
+
+vic_status vic_calibrator_unestimate_group(vic_calibrator* calibrator, const char* name) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    calibrator->options.extra_groups &= ~vic::param_group_bit(group_of(fn, name));
+  });
+}
+
+vic_status vic_calibrator_group_extra(const vic_calibrator* calibrator, const char* name, int* extra) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    require_non_null(fn, extra, "extra");
+    *extra = (calibrator->options.extra_groups & vic::param_group_bit(group_of(fn, name))) != 0 ? 1 : 0;
+  });
+}
+
+vic_status vic_calibrator_set_initial_T_cam_imu(vic_calibrator* calibrator, const double T_cam_imu[16]) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    if (T_cam_imu == nullptr) {
+      calibrator->options.initial_T_cam_imu.reset();
+      return;
+    }
+    const Eigen::Matrix4d T = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T_cam_imu);
+    if (!T.allFinite()) vic::throw_bad_input(fn, 0, "T_cam_imu has a value that is not finite");
+    const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    if (T.row(3) != Eigen::RowVector4d(0, 0, 0, 1) ||
+        (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0.0) {
+      vic::throw_bad_input(fn, 0,
+                           "T_cam_imu is not a rigid transform (rotation block not orthonormal with det +1, or "
+                           "last row not [0, 0, 0, 1])");
+    }
+    calibrator->options.initial_T_cam_imu = T;
+  });
+}
+
+vic_status vic_calibrator_set_initial_timeshift(vic_calibrator* calibrator, double timeshift_cam_imu) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    if (!std::isfinite(timeshift_cam_imu)) vic::throw_bad_input(fn, 0, "timeshift_cam_imu is not finite");
+    calibrator->options.initial_timeshift = timeshift_cam_imu;
+  });
+}
+
+vic_status vic_calibrator_clear_initial_timeshift(vic_calibrator* calibrator) {
+  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    calibrator->options.initial_timeshift.reset();
   });
 }
 
@@ -90,6 +302,16 @@ vic_status vic_calibrator_get_int(const vic_calibrator* calibrator, vic_option o
       case VIC_OPT_ESTIMATE_TIMESHIFT: *value = options.estimate_timeshift ? 1 : 0; return;
       case VIC_OPT_MAX_ITERATIONS: *value = options.max_iterations; return;
       case VIC_OPT_VERBOSE: *value = options.verbose; return;
+      case VIC_OPT_ROBUST_LOSS: *value = robust_loss_enum(options.robust_loss); return;
+      case VIC_OPT_PIXEL_SIGMA_PX:
+      case VIC_OPT_GRAVITY:
+      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:
+      case VIC_OPT_OUTLIER_REJECTION_SIGMAS:
+      case VIC_OPT_IMU_NOISE_SCALE:
+      case VIC_OPT_BIAS_WALK_SCALE:
+      case VIC_OPT_INITIAL_LINE_DELAY:
+        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
+                                       " is a floating-point option (vic_calibrator_get_double)");
     }
     throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
   });

@@ -81,8 +81,20 @@ vic_status vic_detect_image(const vic_dataset* dataset, size_t camera, const uin
   });
 }
 
+size_t vic_dataset_image_count(const vic_dataset* dataset, size_t camera) {
+  if (dataset == nullptr || camera >= dataset->dataset.cameras.size()) return 0;
+  return dataset->dataset.cameras[camera].images.size();
+}
+
 vic_status vic_detect_dataset(vic_dataset* dataset, size_t camera, int redetect, int threads,
                               const char* corners_csv, size_t n_counts, size_t* counts) {
+  return vic_detect_dataset_with_progress(dataset, camera, redetect, threads, corners_csv, nullptr, nullptr,
+                                          n_counts, counts);
+}
+
+vic_status vic_detect_dataset_with_progress(vic_dataset* dataset, size_t camera, int redetect, int threads,
+                                            const char* corners_csv, vic_detect_progress_fn progress,
+                                            void* user, size_t n_counts, size_t* counts) {
   return guard(slot_of(dataset), __func__, [&](const char* fn) {
     require_non_null(fn, dataset, "dataset");
     if (n_counts > 0) require_non_null(fn, counts, "counts");
@@ -99,8 +111,10 @@ vic_status vic_detect_dataset(vic_dataset* dataset, size_t camera, int redetect,
       values[VIC_DETECT_KEPT] = 1;
     } else {
       std::vector<vic::Frame> previous = stream.frames;
+      vic::DetectProgress report;
+      if (progress != nullptr) report = [&](size_t done, size_t total) { progress(user, done, total); };
       const vic::CameraDetectionStats stats =
-          vic::detect_camera(&data, camera, vic::DetectOptions(), threads);  // "FILE: reason" errors
+          vic::detect_camera(&data, camera, vic::DetectOptions(), threads, report);  // "FILE: reason" errors
       if (corners_csv != nullptr) {
         try {
           vic::write_corners_csv(stream, &data.target, corners_csv);

@@ -1,9 +1,11 @@
 // The opaque handles of vic.h: each wraps one engine object and the message of its last failed call.
 #pragma once
 
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "capi/guard.hpp"
 #include "estimate/calibrate.hpp"
@@ -15,13 +17,28 @@ struct vic_dataset {
   vic::capi::ErrorSlot error;
 };
 
+namespace vic::capi {
+
+// One quality gate checked on a result (vic_result_check_gate), reported in its JSON "gates".
+struct GateCheck {
+  std::string name;
+  double limit = 0.0;
+  double actual = 0.0;
+  bool passed = false;
+};
+
+}  // namespace vic::capi
+
 struct vic_result {
   explicit vic_result(vic::CalibrationResult r) : result(std::move(r)) {}
   vic::CalibrationResult result;
   vic::capi::ErrorSlot error;
-  // The result JSON, built on first use by vic_result_json (once, even from concurrent readers).
-  mutable std::once_flag json_once;
-  mutable std::string json;
+  std::vector<vic::capi::GateCheck> gates;  // in the order first checked, one per name
+  // The result JSON, built by vic_result_json when missing or stale (a gate was checked since); the
+  // texts built before stay alive (vic.h: a returned string is valid until the result is destroyed).
+  mutable std::mutex json_mutex;
+  mutable std::vector<std::unique_ptr<const std::string>> json_texts;
+  mutable bool json_stale = true;
 };
 
 struct vic_calibrator {

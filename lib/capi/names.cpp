@@ -2,6 +2,7 @@
 #include <string>
 
 #include "capi/guard.hpp"
+#include "estimate/parameter_groups.hpp"
 #include "models/imu_model.hpp"
 
 using vic::capi::guard;
@@ -44,6 +45,13 @@ vic_status vic_backend_from_name(const char* name, vic_backend* backend) {
     }
     throw_invalid_argument(fn, std::string("unknown backend '") + name + "' (expected batch-ml or ekf-pem)");
   });
+}
+
+size_t vic_parameter_group_count(void) { return static_cast<size_t>(vic::kNumParamGroups); }
+
+const char* vic_parameter_group_name(size_t index) {
+  if (index >= static_cast<size_t>(vic::kNumParamGroups)) return nullptr;
+  return vic::param_group_name(static_cast<vic::ParamGroup>(index));
 }
 
 }  // extern "C"

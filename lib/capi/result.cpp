@@ -156,4 +156,103 @@ vic_status vic_result_residuals(const vic_result* result, double* reprojection_r
   });
 }
 
+double vic_result_pixel_sigma_px(const vic_result* result) {
+  double sigma = 0.0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { sigma = result_of(fn, result).pixel_sigma_px; });
+  return sigma;
+}
+
+int vic_result_outliers_removed(const vic_result* result) {
+  int count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).outliers_removed; });
+  return count;
+}
+
+int vic_result_frames_used(const vic_result* result) {
+  int count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).frames_used; });
+  return count;
+}
+
+int vic_result_frames_dropped(const vic_result* result) {
+  int count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).frames_dropped; });
+  return count;
+}
+
+vic_status vic_result_imu_residuals(const vic_result* result, double* gyro_rms_rad_s, double* accel_rms_m_s2,
+                                    double* imu_normalized_cost, double* visual_normalized_cost) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    if (gyro_rms_rad_s != nullptr) *gyro_rms_rad_s = r.imu_residuals.gyro_rms_rad_s;
+    if (accel_rms_m_s2 != nullptr) *accel_rms_m_s2 = r.imu_residuals.accel_rms_m_s2;
+    if (imu_normalized_cost != nullptr) *imu_normalized_cost = r.imu_residuals.normalized_cost;
+    if (visual_normalized_cost != nullptr) *visual_normalized_cost = r.visual_normalized_cost;
+  });
+}
+
+size_t vic_result_group_count(const vic_result* result) {
+  size_t count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).observability.size(); });
+  return count;
+}
+
+vic_status vic_result_group(const vic_result* result, size_t index, const char** name, int* dimension,
+                            int* estimated, int* observable, double* worst_sigma, double* threshold,
+                            const char** missing_motion) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    require_index(fn, index, r.observability.size(), "group");
+    const vic::ParameterGroupReport& g = r.observability[index];
+    if (name != nullptr) *name = g.name.c_str();
+    if (dimension != nullptr) *dimension = g.dimension;
+    if (estimated != nullptr) *estimated = g.estimated ? 1 : 0;
+    if (observable != nullptr) *observable = g.observable ? 1 : 0;
+    if (worst_sigma != nullptr) *worst_sigma = g.worst_sigma;
+    if (threshold != nullptr) *threshold = g.threshold;
+    if (missing_motion != nullptr) *missing_motion = g.missing_motion.c_str();
+  });
+}
+
+size_t vic_result_parameter_count(const vic_result* result) {
+  size_t count = 0;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) { count = result_of(fn, result).parameter_names.size(); });
+  return count;
+}
+
+const char* vic_result_parameter_name(const vic_result* result, size_t index) {
+  const char* name = nullptr;
+  (void)guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    require_index(fn, index, r.parameter_names.size(), "parameter");
+    name = r.parameter_names[index].c_str();
+  });
+  return name;
+}
+
+vic_status vic_result_parameter_covariance(const vic_result* result, double* cov, size_t capacity) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::CalibrationResult& r = result_of(fn, result);
+    const size_t n = r.parameter_names.size();
+    if (static_cast<size_t>(r.parameter_covariance.rows()) != n ||
+        static_cast<size_t>(r.parameter_covariance.cols()) != n) {
+      throw vic::Error(VIC_ERROR_INTERNAL, std::string(fn) + ": the covariance is " +
+                                               std::to_string(r.parameter_covariance.rows()) + "x" +
+                                               std::to_string(r.parameter_covariance.cols()) + " for " +
+                                               std::to_string(n) + " parameter names");
+    }
+    if (n == 0) return;
+    require_non_null(fn, cov, "cov");
+    if (capacity < n * n) {
+      throw_invalid_argument(fn, "capacity " + std::to_string(capacity) + " is below " + std::to_string(n) + " x " +
+                                     std::to_string(n));
+    }
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j) {
+        cov[i * n + j] = r.parameter_covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      }
+    }
+  });
+}
+
 }  // extern "C"

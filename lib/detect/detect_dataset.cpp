@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -50,7 +52,7 @@ cv::Mat read_gray_image(const std::string& path) {
 }
 
 CameraDetectionStats detect_camera(Dataset* dataset, size_t camera, const DetectOptions& options,
-                                   int threads) {
+                                   int threads, const DetectProgress& progress) {
   if (camera >= dataset->cameras.size()) {
     throw Error(VIC_ERROR_INVALID_ARGUMENT, "camera " + std::to_string(camera) + " does not exist");
   }
@@ -67,6 +69,10 @@ CameraDetectionStats detect_camera(Dataset* dataset, size_t camera, const Detect
   std::vector<ImageResult> results(n);
   std::atomic<size_t> next{0};
   std::atomic<size_t> first_error{n};  // workers stop taking images after the first failure
+  // Images done, for the progress: counted by the workers, reported by this thread.
+  std::mutex done_mutex;
+  std::condition_variable done_changed;
+  size_t done = 0;
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const size_t n_threads =
@@ -81,6 +87,18 @@ CameraDetectionStats detect_camera(Dataset* dataset, size_t camera, const Detect
       const size_t i = next.fetch_add(1);
       if (i >= n || i > first_error.load()) return;
       ImageResult& r = results[i];
+      struct CountDone {  // whichever way the image's work ends
+        std::mutex& mutex;
+        std::condition_variable& changed;
+        size_t& done;
+        ~CountDone() {
+          {
+            const std::lock_guard<std::mutex> lock(mutex);
+            ++done;
+          }
+          changed.notify_one();
+        }
+      } count_done{done_mutex, done_changed, done};
       try {
         const std::string path =
             (std::filesystem::path(image_folder) / stream.images[i].filename).string();
@@ -108,8 +126,23 @@ CameraDetectionStats detect_camera(Dataset* dataset, size_t camera, const Detect
     }
   };
   std::vector<std::thread> pool;
-  for (size_t t = 1; t < n_threads; ++t) pool.emplace_back(work, detectors[t].get());
-  work(detectors[0].get());
+  if (progress) {
+    // Every detector on a worker; this thread reports (the callback runs on the caller's thread).
+    for (size_t t = 0; t < n_threads; ++t) pool.emplace_back(work, detectors[t].get());
+    size_t reported = 0;
+    std::unique_lock<std::mutex> lock(done_mutex);
+    while (reported < n && first_error.load() == n) {
+      done_changed.wait(lock, [&] { return done != reported || first_error.load() != n; });
+      if (first_error.load() != n) break;
+      reported = done;
+      lock.unlock();
+      progress(reported, n);
+      lock.lock();
+    }
+  } else {
+    for (size_t t = 1; t < n_threads; ++t) pool.emplace_back(work, detectors[t].get());
+    work(detectors[0].get());
+  }
   for (std::thread& t : pool) t.join();
   for (const ImageResult& r : results) {
     if (r.error) std::rethrow_exception(r.error);

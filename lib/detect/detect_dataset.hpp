@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "detect/detector.hpp"
@@ -23,13 +24,18 @@ struct CameraDetectionStats {
   size_t blank_images = 0;     // images of a single grey level (all black, ...)
 };
 
+// Progress of detect_camera: the number of images done so far out of the camera's total, called on
+// detect_camera's own thread (the workers only count), with done increasing, the last call with
+// done == total when every image was read. It must not throw.
+using DetectProgress = std::function<void(size_t done, size_t total)>;
+
 // Detects the target in every image of camera `camera` and replaces the camera's frames by the
 // detections. threads: worker threads (0: one per core). Throws vic::Error(VIC_ERROR_BAD_INPUT,
 // "FILE: reason") for a missing or unreadable image or one whose size is not the camera's
 // resolution (the first such image in data.csv's order), and when the dataset has no target or the
-// camera no images or folder.
+// camera no images or folder; the camera's frames are then unchanged.
 CameraDetectionStats detect_camera(Dataset* dataset, size_t camera, const DetectOptions& options,
-                                   int threads);
+                                   int threads, const DetectProgress& progress = nullptr);
 
 // Reads an image as 8-bit grey (colour converted, 16-bit scaled by 1/256). Throws
 // vic::Error(VIC_ERROR_BAD_INPUT, "PATH: reason") when it is missing or cannot be decoded.

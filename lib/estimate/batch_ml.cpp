@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,15 +48,97 @@ std::string fmt(double x, int digits = 4) {
 
 std::string join_path(const std::string& root, const std::string& rel) { return root.empty() ? std::string() : root + "/" + rel; }
 
-unsigned estimated_groups(const CalibrationOptions& o) {
+unsigned estimated_groups(const CalibrationOptions& o, int num_camera_params) {
   unsigned g = param_group_bit(ParamGroup::kExtrinsicRotation) | param_group_bit(ParamGroup::kExtrinsicTranslation) |
-               param_group_bit(ParamGroup::kGravityDirection);
+               param_group_bit(ParamGroup::kGravityDirection) | imu_model_groups(o.imu_model) | o.extra_groups;
   if (o.estimate_timeshift) g |= param_group_bit(ParamGroup::kTimeshift);
-  if (o.imu_model == VIC_IMU_SCALE_MISALIGNMENT || o.imu_model == VIC_IMU_SCALE_MISALIGNMENT_GSENS) {
-    g |= param_group_bit(ParamGroup::kGyroScaleMisalignment) | param_group_bit(ParamGroup::kAccelScaleMisalignment);
+  if (num_camera_params == 0) g &= ~param_group_bit(ParamGroup::kCameraIntrinsics);
+  return g & ~o.fixed_groups & kAllParamGroups;
+}
+
+BatchRobustLoss robust_loss_of(const CalibrationOptions& o) {
+  BatchRobustLoss l;
+  l.threshold = o.robust_threshold_sigmas;
+  switch (o.robust_loss) {
+    case CalibrationOptions::RobustLoss::kNone: l.kind = BatchRobustLoss::Kind::kNone; break;
+    case CalibrationOptions::RobustLoss::kHuber: l.kind = BatchRobustLoss::Kind::kHuber; break;
+    case CalibrationOptions::RobustLoss::kCauchy: l.kind = BatchRobustLoss::Kind::kCauchy; break;
   }
-  if (o.imu_model == VIC_IMU_SCALE_MISALIGNMENT_GSENS) g |= param_group_bit(ParamGroup::kGyroGSensitivity);
-  return g & ~o.fixed_groups;
+  return l;
+}
+
+void check_options(const CalibrationOptions& o) {
+  auto bad = [](const std::string& what) { throw Error(VIC_ERROR_INVALID_ARGUMENT, "batch-ml: " + what); };
+  if (!(o.imu_noise_scale > 0.0) || !std::isfinite(o.imu_noise_scale)) bad("imu_noise_scale must be > 0");
+  if (!(o.bias_walk_scale > 0.0) || !std::isfinite(o.bias_walk_scale)) bad("bias_walk_scale must be > 0");
+  if (o.robust_loss != CalibrationOptions::RobustLoss::kNone &&
+      (!(o.robust_threshold_sigmas > 0.0) || !std::isfinite(o.robust_threshold_sigmas))) {
+    bad("robust_threshold_sigmas must be > 0");
+  }
+  if (o.initial_line_delay && !std::isfinite(*o.initial_line_delay)) bad("initial_line_delay must be finite");
+  if (!(o.outlier_rejection_sigmas >= 0.0)) bad("outlier_rejection_sigmas must be >= 0");
+  if ((o.extra_groups | o.fixed_groups) & ~kAllParamGroups) bad("unknown parameter group bits");
+}
+
+// Score tests of every group not estimated (result.hpp ScoreTest) from S and s of the full model:
+// S_{E+G} x = s_{E+G}, statistic = s_{E+G}^T x - s_E^T S_EE^-1 s_E. A group whose information is
+// singular given the estimated ones (it cannot be determined from these data) is left out.
+std::vector<ScoreTest> score_tests(const Eigen::MatrixXd& S, const Eigen::VectorXd& s, unsigned estimated,
+                                   const ParamLayout& layout, const BatchParameters& at) {
+  std::vector<int> E;
+  for (int g = 0; g < kNumParamGroups; ++g) {
+    const ParamGroup group = static_cast<ParamGroup>(g);
+    if (!(estimated & param_group_bit(group))) continue;
+    for (int i = 0; i < layout.dim(group); ++i) E.push_back(layout.offset(group) + i);
+  }
+  auto sub = [&](const std::vector<int>& idx, Eigen::MatrixXd* M, Eigen::VectorXd* v) {
+    const int n = static_cast<int>(idx.size());
+    M->resize(n, n);
+    v->resize(n);
+    for (int a = 0; a < n; ++a) {
+      (*v)(a) = s(idx[a]);
+      for (int b = 0; b < n; ++b) (*M)(a, b) = S(idx[a], idx[b]);
+    }
+  };
+  Eigen::MatrixXd M;
+  Eigen::VectorXd v;
+  sub(E, &M, &v);
+  double base = 0.0;
+  if (!E.empty()) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(M);
+    if (llt.info() != Eigen::Success) return {};
+    base = v.dot(llt.solve(v));
+  }
+  std::vector<ScoreTest> out;
+  for (int g = 0; g < kNumParamGroups; ++g) {
+    const ParamGroup group = static_cast<ParamGroup>(g);
+    const int n = layout.dim(group);
+    if ((estimated & param_group_bit(group)) || n == 0) continue;
+    std::vector<int> idx = E;
+    for (int i = 0; i < n; ++i) idx.push_back(layout.offset(group) + i);
+    sub(idx, &M, &v);
+    const Eigen::LLT<Eigen::MatrixXd> llt(M);
+    if (llt.info() != Eigen::Success) continue;
+    const Eigen::VectorXd x = llt.solve(v);
+    ScoreTest t;
+    t.name = param_group_name(group);
+    t.dof = n;
+    t.statistic = std::max(0.0, v.dot(x) - base);
+    t.step = x.tail(n);
+    t.estimate = parameter_group_value(at, group);
+    if (group == ParamGroup::kExtrinsicRotation || group == ParamGroup::kGravityDirection) {
+      t.estimate = t.step;
+    } else {
+      // The group's value after the step: apply it alone.
+      BatchParameters p = at;
+      VectorFullParams d = VectorFullParams::Zero(layout.full_dim());
+      d.segment(layout.offset(group), n) = t.step;
+      apply_parameter_step(d, &p);
+      t.estimate = parameter_group_value(p, group);
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
 }
 
 void check_inputs(const Dataset& d) {
@@ -137,11 +221,18 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   check_inputs(dataset);
   const CameraStream& cam = dataset.cameras[0];
   const std::string corners_file = join_path(dataset.root, "mav0/" + cam.name + "/corners.csv");
+  check_options(options);
   const int64_t t0_ns = dataset.imu.front().t_ns;
-  const ImuIntegrator imu(dataset.imu, t0_ns, dataset.imu_noise);
+  ImuNoise noise = dataset.imu_noise;
+  noise.gyroscope_noise_density *= options.imu_noise_scale;
+  noise.accelerometer_noise_density *= options.imu_noise_scale;
+  noise.gyroscope_random_walk *= options.bias_walk_scale;
+  noise.accelerometer_random_walk *= options.bias_walk_scale;
+  const ImuIntegrator imu(dataset.imu, t0_ns, noise);
   CalibrationOptions opt = options;
   if (opt.fixed_groups & param_group_bit(ParamGroup::kTimeshift)) opt.estimate_timeshift = false;
-  const unsigned groups = estimated_groups(opt);
+  const unsigned groups = estimated_groups(opt, cam.model->num_params());
+  const ParamLayout layout(cam.model->num_params());
   CalibrationResult result;
   result.backend = "batch-ml";
   result.imu_model = opt.imu_model;
@@ -149,6 +240,8 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   // 2. Camera-only consistency check.
   CameraOnlyOptions co;
   co.pixel_sigma_px = opt.pixel_sigma_px;
+  co.outlier_sigmas = opt.outlier_rejection_sigmas > 0.0 ? opt.outlier_rejection_sigmas
+                                                          : std::numeric_limits<double>::infinity();
   const CameraOnlyFit fit = fit_camera_only(*cam.model, cam.frames, co);
   std::vector<int> valid;
   for (int k = 0; k < static_cast<int>(cam.frames.size()); ++k) {
@@ -177,6 +270,8 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   BatchEstimate est;
   BatchParameters& par = est.params;
   par.gravity = opt.gravity;
+  par.camera_params = cam.model->params();
+  if (opt.initial_line_delay) par.line_delay = *opt.initial_line_delay;
   if (opt.initial_imu) par.imu = *opt.initial_imu;
   if (opt.initial_timeshift) {
     par.timeshift = *opt.initial_timeshift;
@@ -200,6 +295,7 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
     const double t = t_cam_of(k) + par.timeshift;
     if (t - kShiftMargin < imu.t_first() || t + kShiftMargin > imu.t_last()) continue;
     BatchFrame f;
+    f.t_ns = cam.frames[k].t_ns;
     f.t_cam = t_cam_of(k);
     for (int i : fit.frames[k].inliers) f.observations.push_back(cam.frames[k].observations[i]);
     frames.push_back(std::move(f));
@@ -259,7 +355,8 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   }
 
   // 4. Gauss-Newton / Levenberg-Marquardt.
-  const BatchProblem problem(*cam.model, imu, std::move(frames), sigma_px, groups);
+  const BatchRobustLoss loss = robust_loss_of(opt);
+  const BatchProblem problem(*cam.model, imu, std::move(frames), sigma_px, groups, loss);
   BatchSolver solver(opt.batch_solver);
   BatchLinearization lin[2];
   int cur = 0;
@@ -303,7 +400,7 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
     if (iterations == 1) {
       // The observability check at the initial estimate, before any step.
       schur_at_cur("at the initial estimate");
-      throw_if_not_observable(observability_report(S, problem.full_index()), "at the initial estimate");
+      throw_if_not_observable(observability_report(S, problem.full_index(), layout), "at the initial estimate");
     }
     if (!solved) {
       lambda = std::max(lambda * nu, kMinLambda);
@@ -344,7 +441,7 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   // 5. Marginal covariance of the parameters and observability at the estimate.
   schur_at_cur("at the estimate");
   const Clock::time_point t_cov = Clock::now();
-  result.observability = observability_report(S, problem.full_index());
+  result.observability = observability_report(S, problem.full_index(), layout);
   throw_if_not_observable(result.observability, "at the estimate");
   const int P = problem.num_params();
   Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(P, P);
@@ -358,7 +455,7 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   result.timing.covariance_s += seconds_since(t_cov);
 
   // The result.
-  Eigen::Matrix<double, kFullParamDim, kFullParamDim> cov_full = Eigen::Matrix<double, kFullParamDim, kFullParamDim>::Zero();
+  Eigen::MatrixXd cov_full = Eigen::MatrixXd::Zero(layout.full_dim(), layout.full_dim());
   for (int i = 0; i < P; ++i) {
     for (int j = 0; j < P; ++j) cov_full(problem.full_index()[i], problem.full_index()[j]) = cov(i, j);
   }
@@ -375,19 +472,32 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
     cc.sigma_translation_m(i) = sd(param_group_offset(ParamGroup::kExtrinsicTranslation) + i);
   }
   cc.sigma_timeshift_s = sd(param_group_offset(ParamGroup::kTimeshift));
-  cc.camera = cam.model;
+  if ((groups & param_group_bit(ParamGroup::kLineDelay)) || par.line_delay != 0.0) {
+    cc.line_delay = par.line_delay;
+    cc.sigma_line_delay = sd(param_group_offset(ParamGroup::kLineDelay));
+  }
+  if (groups & param_group_bit(ParamGroup::kCameraIntrinsics)) {
+    std::unique_ptr<CameraModel> refined = cam.model->clone();
+    refined->set_params(par.camera_params);
+    cc.camera = std::move(refined);
+    cc.sigma_camera_params.resize(layout.camera_dim);
+    for (int i = 0; i < layout.camera_dim; ++i) cc.sigma_camera_params(i) = sd(kFixedParamDim + i);
+  } else {
+    cc.camera = cam.model;
+  }
   result.cameras.push_back(cc);
   result.imu = par.imu;
-  for (int i = 0; i < 6; ++i) {
-    int r, c;
-    sg_entry(i, &r, &c);
-    result.sigma_S_g(r, c) = sd(param_group_offset(ParamGroup::kGyroScaleMisalignment) + i);
+  for (ParamGroup g : {ParamGroup::kGyroScale, ParamGroup::kGyroMisalignment, ParamGroup::kAccelScale,
+                       ParamGroup::kAccelMisalignment}) {
+    const bool gyro = g == ParamGroup::kGyroScale || g == ParamGroup::kGyroMisalignment;
+    for (int i = 0; i < layout.dim(g); ++i) {
+      int r, c;
+      imu_group_entry(g, i, &r, &c);
+      (gyro ? result.sigma_S_g : result.sigma_S_a)(r, c) = sd(param_group_offset(g) + i);
+    }
   }
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      result.sigma_T_g(r, c) = sd(param_group_offset(ParamGroup::kGyroGSensitivity) + 3 * r + c);
-      result.sigma_S_a(r, c) = sd(param_group_offset(ParamGroup::kAccelScaleMisalignment) + 3 * r + c);
-    }
+    for (int c = 0; c < 3; ++c) result.sigma_T_g(r, c) = sd(param_group_offset(ParamGroup::kGyroGSensitivity) + 3 * r + c);
   }
   for (int i = 0; i < 2; ++i) result.sigma_gravity_direction_rad(i) = sd(param_group_offset(ParamGroup::kGravityDirection) + i);
   for (const NavState& x : est.states) {
@@ -397,10 +507,8 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   result.gravity_target = par.g_T();
   for (int i = 0; i < P; ++i) {
     const int f = problem.full_index()[i];
-    int g = 0;
-    while (g + 1 < kNumParamGroups && f >= kParamGroupOffset[g + 1]) ++g;
-    result.parameter_names.push_back(std::string(param_group_name(static_cast<ParamGroup>(g))) + "[" +
-                                     std::to_string(f - kParamGroupOffset[g]) + "]");
+    const ParamGroup g = layout.group_of(f);
+    result.parameter_names.push_back(std::string(param_group_name(g)) + "[" + std::to_string(f - layout.offset(g)) + "]");
   }
   result.parameter_covariance = cov;
 
@@ -414,11 +522,52 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   const double dof = static_cast<double>(fin.visual_rows + fin.inertial_rows - 15 * K - P);
   result.reprojection_rms_px = fin.visual_rows > 0 ? std::sqrt(fin.sum_sq_px / fin.visual_rows) : 0.0;
   result.normalized_cost = dof > 0.0 ? fin.cost / dof : 0.0;
-  result.visual_normalized_cost = fin.visual_rows > 0 ? fin.visual_cost / fin.visual_rows : 0.0;
+  result.visual_normalized_cost = fin.visual_rows > 0 ? fin.parts.visual / fin.visual_rows : 0.0;
   if (intervals_used > 0) {
     result.imu_residuals.gyro_rms_rad_s = std::sqrt(fin.sum_sq_rate.sum() / (3.0 * intervals_used));
     result.imu_residuals.accel_rms_m_s2 = std::sqrt(fin.sum_sq_accel.sum() / (3.0 * intervals_used));
     result.imu_residuals.normalized_cost = fin.inertial_cost / fin.inertial_rows;
+  }
+  result.cost_parts = fin.parts;
+
+  // Score tests and residual details: one more linearisation, at the final estimate, of the model
+  // with every group free (for the details alone, of the fitted model).
+  if (opt.score_tests || opt.keep_residual_details) {
+    const Clock::time_point t_extra = Clock::now();
+    const unsigned all = estimated_groups(opt, cam.model->num_params()) | (opt.score_tests ? kAllParamGroups : 0u);
+    const BatchProblem full(*cam.model, imu, problem.frames(), sigma_px,
+                            opt.score_tests ? (layout.camera_dim > 0 ? all : all & ~param_group_bit(ParamGroup::kCameraIntrinsics))
+                                            : groups,
+                            loss);
+    BatchLinearization at_end;
+    ResidualDetails details;
+    if (!full.linearize(est, &at_end, opt.keep_residual_details ? &details : nullptr)) {
+      throw Error(VIC_ERROR_DIVERGED, "batch-ml: the final estimate cannot be evaluated for the score tests");
+    }
+    if (opt.score_tests) {
+      Eigen::MatrixXd S_all;
+      Eigen::VectorXd s_all;
+      if (!solver.reduce(at_end.eq, &S_all, &s_all)) {
+        throw Error(VIC_ERROR_DIVERGED, "batch-ml: the frame states are not determined at the estimate");
+      }
+      result.score_tests = score_tests(S_all, s_all, groups, layout, est.params);
+    }
+    if (opt.keep_residual_details) {
+      details.R_W_T = par.R_T_W.transpose();
+      for (int k = 0; k < K; ++k) {
+        const NavState& x = est.states[k];
+        FrameStateEstimate f;
+        f.t_ns = problem.frames()[k].t_ns;
+        f.R_W_B = details.R_W_T * x.R_T_B;
+        f.p_W_B = details.R_W_T * x.p_T_B;
+        f.v_W_B = details.R_W_T * x.v_T_B;
+        f.b_g = x.b_g;
+        f.b_a = x.b_a;
+        details.frames.push_back(f);
+      }
+      result.details = std::move(details);
+    }
+    result.timing.covariance_s += seconds_since(t_extra);
   }
   result.runtime_s = seconds_since(t_start);
   if (opt.verbose) {

@@ -268,4 +268,8 @@ bool BatchSolver::schur_complement(const BatchNormalEquations& eq, Eigen::Matrix
   return eliminate(eq, 0.0, false, schur, &unused);
 }
 
+bool BatchSolver::reduce(const BatchNormalEquations& eq, Eigen::MatrixXd* schur, Eigen::VectorXd* rhs) {
+  return eliminate(eq, 0.0, true, schur, rhs);
+}
+
 }  // namespace vic

@@ -72,6 +72,9 @@ class BatchSolver {
   // The Schur complement S of the undamped system (the parameters' marginal information). Returns
   // false if the state block is not positive definite.
   bool schur_complement(const BatchNormalEquations& eq, Eigen::MatrixXd* schur);
+  // S and the reduced right-hand side s = b_p - B^T A_xx^-1 b_x of the undamped system (the score
+  // tests' gradient and information). Returns false if the state block is not positive definite.
+  bool reduce(const BatchNormalEquations& eq, Eigen::MatrixXd* schur, Eigen::VectorXd* rhs);
 
  private:
   struct Cholmod;

@@ -2,6 +2,7 @@
 
 #include "common/error.hpp"
 #include "estimate/batch_ml.hpp"
+#include "estimate/ekf_pem.hpp"
 
 namespace vic {
 
@@ -10,7 +11,7 @@ CalibrationResult calibrate(const Dataset& dataset, vic_backend backend, const C
     case VIC_BACKEND_BATCH_ML:
       return calibrate_batch_ml(dataset, options);
     case VIC_BACKEND_EKF_PEM:
-      throw Error(VIC_ERROR_NOT_IMPLEMENTED, "the ekf-pem backend is not implemented yet");
+      return calibrate_ekf_pem(dataset, options);
   }
   throw Error(VIC_ERROR_INVALID_ARGUMENT, "unknown backend " + std::to_string(static_cast<int>(backend)));
 }

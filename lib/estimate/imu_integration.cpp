@@ -127,6 +127,17 @@ ImuIntegrator::Nodes ImuIntegrator::nodes(double t_a, double t_b) const {
   return out;
 }
 
+Eigen::Vector3d ImuIntegrator::body_rate(double t, const NavState& x, const ImuIntrinsics& imu) const {
+  const int n = num_samples();
+  if (n < 2) return n == 1 ? Eigen::Vector3d(imu.S_g.inverse() * (gyro_[0] - x.b_g)) : Eigen::Vector3d::Zero();
+  t = std::clamp(t, t_.front(), t_.back());
+  const int j = std::clamp(static_cast<int>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1, 0, n - 2);
+  const RawNode r = interpolate(t_, gyro_, accel_, j, t);
+  Eigen::Vector3d w_B, a_B;
+  correct(r, x, ModelInverse(imu), &w_B, &a_B);
+  return w_B;
+}
+
 bool ImuIntegrator::integrate(double t_a, double t_b, const NavState& x_start, const ImuIntrinsics& imu,
                               const Eigen::Vector3d& g_T, Jacobians jacobians, ImuPrediction* out) const {
   if (num_samples() < 2 || !(t_a >= t_.front()) || !(t_b <= t_.back()) || !(t_a < t_b)) return false;

@@ -90,6 +90,11 @@ class ImuIntegrator {
   // t_first() <= t_a < t_b <= t_last() and at least two samples; returns false otherwise.
   // kNone: only out->end and out->dt; kState: also Phi_nav, Q and the time-shift column of J_nav
   // (its S_g, T_g, S_a columns zero); kAll: every column of J_nav.
+  // The body rate w_B = S_g^-1 (w~ - T_g a_B - b_g), a_B = S_a^-1 (a~ - b_a) at time t (IMU clock),
+  // the refined samples linearly interpolated, with x's biases (Nikolic 2016 eq. 10 inverted);
+  // t is clamped to the samples' span.
+  Eigen::Vector3d body_rate(double t, const NavState& x, const ImuIntrinsics& imu) const;
+
   enum class Jacobians { kNone, kState, kAll };
   bool integrate(double t_a, double t_b, const NavState& x_start, const ImuIntrinsics& imu,
                  const Eigen::Vector3d& g_T, Jacobians jacobians, ImuPrediction* out) const;

@@ -17,6 +17,7 @@ const char* group_unit(ParamGroup g) {
     case ParamGroup::kGravityDirection: return "rad";
     case ParamGroup::kTimeshift: return "s";
     case ParamGroup::kGyroGSensitivity: return "rad/s per m/s^2";
+    case ParamGroup::kLineDelay: return "s/row";
     default: return "";
   }
 }
@@ -32,12 +33,18 @@ const char* group_motion(ParamGroup g) {
              "bias from the target's tilt)";
     case ParamGroup::kTimeshift:
       return "rotate the sensor back and forth so that the angular rate varies";
-    case ParamGroup::kGyroScaleMisalignment:
+    case ParamGroup::kGyroScale:
+    case ParamGroup::kGyroMisalignment:
       return "rotate the sensor about each of its three axes";
     case ParamGroup::kGyroGSensitivity:
       return "rotate the sensor in many orientations so that gravity points along each of its axes";
-    case ParamGroup::kAccelScaleMisalignment:
+    case ParamGroup::kAccelScale:
+    case ParamGroup::kAccelMisalignment:
       return "turn the sensor so that gravity points along each of its axes, and accelerate along each";
+    case ParamGroup::kLineDelay:
+      return "rotate the sensor fast (about the camera's x and y axes) while the target fills the image's height";
+    case ParamGroup::kCameraIntrinsics:
+      return "view the target at several distances and tilts, filling the image up to its corners";
   }
   return "";
 }
@@ -50,13 +57,13 @@ std::string fmt(double x, int digits = 3) {
 
 }  // namespace
 
-std::vector<ParameterGroupReport> observability_report(const Eigen::MatrixXd& S, const std::vector<int>& full_index) {
+std::vector<ParameterGroupReport> observability_report(const Eigen::MatrixXd& S, const std::vector<int>& full_index,
+                                                       const ParamLayout& layout) {
   const int P = static_cast<int>(full_index.size());
   std::vector<int> group_of(P);
   Eigen::VectorXd t(P);
   for (int i = 0; i < P; ++i) {
-    int g = 0;
-    while (g + 1 < kNumParamGroups && full_index[i] >= kParamGroupOffset[g + 1]) ++g;
+    const int g = static_cast<int>(layout.group_of(full_index[i]));
     group_of[i] = g;
     t(i) = kObservabilityThreshold[g];
   }
@@ -73,7 +80,7 @@ std::vector<ParameterGroupReport> observability_report(const Eigen::MatrixXd& S,
     ParameterGroupReport& r = out[g];
     const ParamGroup group = static_cast<ParamGroup>(g);
     r.name = param_group_name(group);
-    r.dimension = kParamGroupDim[g];
+    r.dimension = layout.dim(group);
     r.threshold = kObservabilityThreshold[g];
     r.sigma = Eigen::VectorXd::Zero(r.dimension);
     r.worst_direction = Eigen::VectorXd::Zero(r.dimension);

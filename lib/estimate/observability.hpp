@@ -18,12 +18,16 @@
 
 namespace vic {
 
-// Per group (parameter_groups.hpp order): rad, m, rad, s, -, rad/s per m/s^2, -.
-constexpr double kObservabilityThreshold[kNumParamGroups] = {0.1, 0.1, 0.1, 0.02, 0.1, 0.01, 0.1};
+// Per group (parameter_groups.hpp order): rad, m, rad, s, -, -, rad/s per m/s^2, -, -, s/row
+// (0.1 ms/row: a 480-row frame's readout known to 48 ms), and for camera_intrinsics 5 (px for the
+// focal lengths and the principal point; the unit-less distortion coefficients are checked against
+// the same number, a loose check).
+constexpr double kObservabilityThreshold[kNumParamGroups] = {0.1, 0.1, 0.1, 0.02, 0.1, 0.1, 0.01, 0.1, 0.1, 1e-4, 5.0};
 
 // S: information of the estimated parameters; full_index[i]: the full-vector index
-// (parameter_groups.hpp) of estimated parameter i, increasing. Returns one report per group.
-std::vector<ParameterGroupReport> observability_report(const Eigen::MatrixXd& S, const std::vector<int>& full_index);
+// (parameter_groups.hpp, layout) of estimated parameter i, increasing. Returns one report per group.
+std::vector<ParameterGroupReport> observability_report(const Eigen::MatrixXd& S, const std::vector<int>& full_index,
+                                                       const ParamLayout& layout);
 
 // "NAME is not observable (about the IMU-frame axis (x, y, z)): 1-sigma X UNIT exceeds the limit
 // Y UNIT; MOTION, or hold the group fixed".

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +22,8 @@ struct CameraCalibration {
   Eigen::Vector3d sigma_rotation_rad = Eigen::Vector3d::Zero();   // of d in R = R^ Exp(d)
   Eigen::Vector3d sigma_translation_m = Eigen::Vector3d::Zero();  // of p_imu_cam
   double sigma_timeshift_s = 0.0;               // 0 when not estimated
+  double sigma_line_delay = 0.0;                // s/row; 0 when not estimated
+  Eigen::VectorXd sigma_camera_params;          // 1-sigma of camera->params() (empty: not estimated)
   Eigen::Matrix<double, 6, 6> cov_extrinsic = Eigen::Matrix<double, 6, 6>::Zero();  // (d, p_imu_cam)
   std::shared_ptr<const CameraModel> camera;    // the intrinsics used (refined if estimated)
 };
@@ -46,6 +49,94 @@ struct ImuResidualStatistics {
   double gyro_rms_rad_s = 0.0;
   double accel_rms_m_s2 = 0.0;
   double normalized_cost = 0.0;  // inertial part of the cost per inertial residual row
+};
+
+// Score (Rao, Lagrange-multiplier) test of one parameter group the fit held fixed, at the final
+// estimate: from one linearisation of the model with every group free, the frame states eliminated
+// (Schur complement S, reduced gradient s), E the estimated parameters and G the group:
+//   statistic = s^T S_{E+G}^-1 s - s_E^T S_EE^-1 s_E   (= s_G^T (S^-1)_GG s_G when s_E = 0),
+// chi-square with `dof` degrees of freedom when the group's fixed value is right. step: the group's
+// part of the Gauss-Newton step of the model extended by G alone (components and units as in
+// parameter_groups.hpp); estimate: the group's value after that step (for the rotation groups and
+// gravity_direction, whose values are rotations: the perturbation itself).
+struct ScoreTest {
+  std::string name;           // param_group_name()
+  int dof = 0;
+  double statistic = 0.0;
+  Eigen::VectorXd step;
+  Eigen::VectorXd estimate;
+};
+
+// The cost at the estimate in its parts (each a sum of squared whitened residuals, before any
+// robust loss, with its number of rows), so that a noise-scale likelihood ratio can be formed: a
+// density scaled by s divides its part by s^2. The inertial terms of each interval are whitened by
+// the Cholesky factor of their covariance in the order (attitude, position, velocity): the attitude
+// rows (3) carry the gyro white noise alone, the position and velocity rows (6) given the attitude
+// the accelerometer white noise (and the gyro noise's share that the attitude does not explain).
+// A part's expectation is NOT its row count: the frame states (15 per frame against 15 inertial
+// rows per interval) absorb most of the inertial residual, so a noise scale estimated from the
+// parts with the states as free parameters is biased low (Neyman-Scott); calibrate a statistic on
+// data simulated from the fit, or refit with CalibrationOptions::imu_noise_scale.
+struct CostParts {
+  double visual = 0.0;
+  int visual_rows = 0;
+  double gyro_white = 0.0;        // attitude rows
+  int gyro_white_rows = 0;
+  double accel_white = 0.0;       // position and velocity rows given the attitude
+  int accel_white_rows = 0;
+  double gyro_bias_walk = 0.0;
+  int gyro_bias_walk_rows = 0;
+  double accel_bias_walk = 0.0;
+  int accel_bias_walk_rows = 0;
+  double visual_robust = 0.0;     // the visual part after the robust loss (= visual without one)
+};
+
+// Per-corner, per-interval and per-frame residuals and states at the estimate
+// (CalibrationOptions::keep_residual_details), enough to compute statistics and to simulate from
+// the fitted model.
+struct CornerResidual {
+  int frame = 0;              // index into ResidualDetails::frames
+  int64_t t_ns = 0;           // the frame's camera stamp
+  int32_t point_id = 0;
+  double u = 0.0, v = 0.0;    // measured, px
+  double du = 0.0, dv = 0.0;  // (projected - measured) / pixel_sigma_px
+  double weight = 1.0;        // robust-loss weight (1 without one)
+};
+struct ImuIntervalResidual {
+  int64_t t_start_ns = 0;     // camera stamp of the interval's first frame (the interval ends at the next frame)
+  Eigen::Vector3d gyro_white = Eigen::Vector3d::Zero();        // whitened attitude rows
+  Eigen::Matrix<double, 6, 1> accel_white = Eigen::Matrix<double, 6, 1>::Zero();  // position, velocity given attitude
+  Eigen::Vector3d gyro_bias_walk = Eigen::Vector3d::Zero();    // (b_g,k - b_g,k-1) / sigma
+  Eigen::Vector3d accel_bias_walk = Eigen::Vector3d::Zero();   // (b_a,k - b_a,k-1) / sigma
+};
+struct FrameStateEstimate {
+  int64_t t_ns = 0;           // camera stamp (the state is at t_ns + timeshift_cam_imu on the IMU clock)
+  Eigen::Matrix3d R_W_B = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_W_B = Eigen::Vector3d::Zero();  // W's origin at the target's (conventions)
+  Eigen::Vector3d v_W_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
+};
+struct ResidualDetails {
+  std::vector<CornerResidual> corners;
+  std::vector<ImuIntervalResidual> imu_intervals;
+  std::vector<FrameStateEstimate> frames;
+  Eigen::Matrix3d R_W_T = Eigen::Matrix3d::Identity();  // the target's orientation in W
+};
+
+// ekf-pem: the normalised innovations (Hol 2010 eq. 29) on the validation part of the data (Hol
+// 2010 Sec. 5, Fig. 7); estimate/ekf_validation.hpp defines each statistic.
+struct InnovationStatistics {
+  int count = 0;                      // normalised innovations (2 per corner)
+  int frames = 0;                     // validation frames
+  double mean = 0.0;
+  double variance = 0.0;              // 1 for a correct model
+  int whiteness_lags = 0;             // m of the Ljung-Box statistic
+  double whiteness_q = 0.0;           // ~ chi-square(m) for white innovations
+  double whiteness_q_critical = 0.0;  // its 95 % quantile
+  std::vector<double> histogram_edges;     // bins + 1 edges
+  std::vector<int> histogram_counts;       // per bin
+  std::vector<double> histogram_expected;  // N(0, 1) counts per bin for `count` values
 };
 
 // Where the estimator's time went (s); runtime_s is their sum plus bookkeeping.
@@ -89,6 +180,12 @@ struct CalibrationResult {
   Eigen::Matrix3d sigma_S_a = Eigen::Matrix3d::Zero();
   Eigen::Vector2d sigma_gravity_direction_rad = Eigen::Vector2d::Zero();
   CalibrationTiming timing;
+  // ekf-pem: the validation part's normalised innovations at the estimate and at the initial guess.
+  InnovationStatistics validation_innovations;
+  InnovationStatistics validation_innovations_initial;
+  CostParts cost_parts;                 // batch-ml
+  std::vector<ScoreTest> score_tests;   // batch-ml with CalibrationOptions::score_tests: every group not estimated
+  std::optional<ResidualDetails> details;  // batch-ml with CalibrationOptions::keep_residual_details
 };
 
 }  // namespace vic

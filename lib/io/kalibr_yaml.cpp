@@ -54,6 +54,11 @@ CamchainCamera read_camera(const YamlFile& file, const YamlValue& entry) {
   if (const std::optional<YamlValue> shift = file.find(entry, "timeshift_cam_imu")) {
     camera.timeshift_cam_imu = file.as_double(*shift);
   }
+  if (const std::optional<YamlValue> overlaps = file.find(entry, "cam_overlaps")) {
+    std::vector<int> indices;
+    for (const YamlValue& index : file.elements(*overlaps)) indices.push_back(file.as_int(index));
+    camera.cam_overlaps = std::move(indices);
+  }
   if (const std::optional<YamlValue> topic = file.find(entry, "rostopic")) camera.rostopic = file.as_string(*topic);
   return camera;
 }
@@ -101,7 +106,9 @@ std::vector<CamchainCamera> read_camchain_yaml(const std::string& path) {
 
 ImuNoise read_imu_yaml(const std::string& path) {
   const YamlFile file(path);
-  const YamlValue& root = file.root();
+  file.entries(file.root());
+  const std::optional<YamlValue> imu0 = file.find(file.root(), "imu0");
+  const YamlValue root = imu0 && !file.find(file.root(), "gyroscope_noise_density") ? *imu0 : file.root();
   file.entries(root);
   ImuNoise noise;
   noise.gyroscope_noise_density = file.as_positive(file.require(root, "gyroscope_noise_density"));
@@ -158,6 +165,11 @@ std::string camchain_yaml(const std::vector<CamchainCamera>& cameras) {
     out << YAML::Key << camera.name << YAML::Value << YAML::BeginMap;
     if (camera.T_cam_imu) emit_transform(out, "T_cam_imu", *camera.T_cam_imu);
     if (camera.T_cn_cnm1) emit_transform(out, "T_cn_cnm1", *camera.T_cn_cnm1);
+    if (camera.cam_overlaps) {
+      out << YAML::Key << "cam_overlaps" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (const int index : *camera.cam_overlaps) out << index;
+      out << YAML::EndSeq;
+    }
     out << YAML::Key << "camera_model" << YAML::Value << model.camera_model_name();
     out << YAML::Key << "distortion_coeffs" << YAML::Value;
     emit_numbers(out, params.data() + n_intrinsics, model.num_params() - n_intrinsics);

@@ -22,15 +22,17 @@ struct CamchainCamera {
   std::optional<Eigen::Matrix4d> T_cam_imu;      // maps IMU-frame points into this camera's frame
   std::optional<Eigen::Matrix4d> T_cn_cnm1;      // maps camera n-1's frame into camera n's
   std::optional<double> timeshift_cam_imu;       // s, t_imu = t_cam + timeshift_cam_imu
+  std::optional<std::vector<int>> cam_overlaps;  // indices of the cameras whose views overlap this one's
   std::string rostopic;                          // "" when absent
 };
 
 // Reads cam0, cam1, ... (consecutive from cam0, at least one); other top-level keys are ignored.
 // Per camera: camera_model, intrinsics, distortion_model, distortion_coeffs (may be omitted for
 // distortion_model none), resolution [width, height]; optional T_cam_imu, T_cn_cnm1,
-// timeshift_cam_imu, rostopic (cam_overlaps and other keys ignored).
+// timeshift_cam_imu, cam_overlaps, rostopic (other keys ignored).
 std::vector<CamchainCamera> read_camchain_yaml(const std::string& path);
-// Reads the five noise keys of Kalibr's imu.yaml, each finite and > 0 (rostopic ignored).
+// Reads the five noise keys of Kalibr's imu.yaml, each finite and > 0 (rostopic ignored): at the top
+// level as Kalibr reads them, or under imu0 as Kalibr's calibrators write them (imu-*.yaml).
 ImuNoise read_imu_yaml(const std::string& path);
 // Reads target_type aprilgrid (tagRows, tagCols, tagSize, tagSpacing, optional tagBorderBits,
 // default 2) or checkerboard (targetRows, targetCols, rowSpacingMeters, colSpacingMeters).

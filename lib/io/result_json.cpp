@@ -27,6 +27,27 @@ json matrix_json(const Eigen::Matrix<double, R, C>& m) {
 
 json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+json dynamic_vector_json(const Eigen::VectorXd& v) {
+  json values = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) values.push_back(v[i]);
+  return values;
+}
+
+json observability_json(const std::vector<ParameterGroupReport>& groups) {
+  json reports = json::array();
+  for (const ParameterGroupReport& g : groups) {
+    reports.push_back({{"name", g.name},
+                       {"dimension", g.dimension},
+                       {"estimated", g.estimated},
+                       {"observable", g.observable},
+                       {"sigma", dynamic_vector_json(g.sigma)},
+                       {"worst_sigma", g.worst_sigma},
+                       {"threshold", g.threshold},
+                       {"missing_motion", g.missing_motion.empty() ? json(nullptr) : json(g.missing_motion)}});
+  }
+  return reports;
+}
+
 std::string version_string() {
   return std::to_string(VIC_VERSION_MAJOR) + "." + std::to_string(VIC_VERSION_MINOR) + "." +
          std::to_string(VIC_VERSION_PATCH);
@@ -146,6 +167,44 @@ class Reader {
   std::string file_;
 };
 
+std::vector<ParameterGroupReport> read_observability(const Reader& in, const json& groups) {
+  if (!groups.is_array()) in.fail("observability", "expected an array");
+  std::vector<ParameterGroupReport> reports;
+  for (size_t i = 0; i < groups.size(); ++i) {
+    const std::string where = "observability[" + std::to_string(i) + "]";
+    const json& gj = groups[i];
+    ParameterGroupReport g;
+    g.name = in.text(gj, where, "name");
+    const json& dimension = in.key(gj, where, "dimension");
+    if (!dimension.is_number_integer() || dimension.get<int64_t>() < 0 || dimension.get<int64_t>() > 1000) {
+      in.fail(where + ".dimension", "expected a non-negative integer, got " + dimension.dump());
+    }
+    g.dimension = dimension.get<int>();
+    const auto flag = [&](const char* name) {
+      const json& value = in.key(gj, where, name);
+      if (!value.is_boolean()) in.fail(where + "." + name, "expected true or false, got " + value.dump());
+      return value.get<bool>();
+    };
+    g.estimated = flag("estimated");
+    g.observable = flag("observable");
+    const json& sigma = in.key(gj, where, "sigma");
+    if (!sigma.is_array()) in.fail(where + ".sigma", "expected an array of numbers");
+    g.sigma.resize(static_cast<Eigen::Index>(sigma.size()));
+    for (size_t k = 0; k < sigma.size(); ++k) {
+      if (!sigma[k].is_number() || !(sigma[k].get<double>() >= 0.0)) {
+        in.fail(where + ".sigma", "expected numbers >= 0");
+      }
+      g.sigma[static_cast<Eigen::Index>(k)] = sigma[k].get<double>();
+    }
+    g.worst_sigma = in.non_negative(gj, where, "worst_sigma");
+    g.threshold = in.non_negative(gj, where, "threshold");
+    const json& motion = in.key(gj, where, "missing_motion");
+    if (!motion.is_null()) g.missing_motion = in.text(gj, where, "missing_motion");
+    reports.push_back(std::move(g));
+  }
+  return reports;
+}
+
 }  // namespace
 
 json result_to_json(const CalibrationResult& r) {
@@ -155,13 +214,27 @@ json result_to_json(const CalibrationResult& r) {
   }
   json cameras = json::array();
   for (const CameraCalibration& c : r.cameras) {
-    cameras.push_back({{"name", c.name},
-                       {"T_cam_imu", matrix_json(c.T_cam_imu)},
-                       {"timeshift_cam_imu", c.timeshift_cam_imu},
-                       {"line_delay", c.line_delay ? json(*c.line_delay) : json(nullptr)},
-                       {"sigma_rotation_rad", vector_json(c.sigma_rotation_rad)},
-                       {"sigma_translation_m", vector_json(c.sigma_translation_m)},
-                       {"sigma_timeshift_s", c.sigma_timeshift_s}});
+    json camera = {{"name", c.name},
+                   {"T_cam_imu", matrix_json(c.T_cam_imu)},
+                   {"timeshift_cam_imu", c.timeshift_cam_imu},
+                   {"line_delay", c.line_delay ? json(*c.line_delay) : json(nullptr)},
+                   {"sigma_rotation_rad", vector_json(c.sigma_rotation_rad)},
+                   {"sigma_translation_m", vector_json(c.sigma_translation_m)},
+                   {"sigma_timeshift_s", c.sigma_timeshift_s}};
+    // Model extensions: present only when estimated.
+    if (c.line_delay && c.sigma_line_delay > 0.0) camera["sigma_line_delay"] = c.sigma_line_delay;
+    if (c.camera && c.sigma_camera_params.size() == c.camera->num_params()) {  // intrinsics estimated
+      const Eigen::VectorXd& params = c.camera->params();
+      const int n_intrinsics = c.camera->num_intrinsics();
+      const int n_distortion = c.camera->num_params() - n_intrinsics;
+      camera["camera_model"] = c.camera->camera_model_name();
+      camera["distortion_model"] = c.camera->distortion_model_name();
+      camera["intrinsics"] = dynamic_vector_json(params.head(n_intrinsics));
+      camera["distortion_coeffs"] = dynamic_vector_json(params.tail(n_distortion));
+      camera["sigma_intrinsics"] = dynamic_vector_json(c.sigma_camera_params.head(n_intrinsics));
+      camera["sigma_distortion_coeffs"] = dynamic_vector_json(c.sigma_camera_params.tail(n_distortion));
+    }
+    cameras.push_back(std::move(camera));
   }
   return {{"vic_version", version_string()},
           {"backend", r.backend},
@@ -177,14 +250,27 @@ json result_to_json(const CalibrationResult& r) {
             {"gyro_bias", vector_json(r.gyro_bias)},
             {"accel_bias", vector_json(r.accel_bias)}}},
           {"gravity_target", vector_json(r.gravity_target)},
-          {"residuals", {{"reprojection_rms_px", r.reprojection_rms_px}, {"normalized_cost", r.normalized_cost}}}};
+          {"residuals",
+           {{"reprojection_rms_px", r.reprojection_rms_px},
+            {"normalized_cost", r.normalized_cost},
+            {"visual_normalized_cost", r.visual_normalized_cost},
+            {"gyro_rms_rad_s", r.imu_residuals.gyro_rms_rad_s},
+            {"accel_rms_m_s2", r.imu_residuals.accel_rms_m_s2},
+            {"imu_normalized_cost", r.imu_residuals.normalized_cost},
+            {"pixel_sigma_px", r.pixel_sigma_px},
+            {"outliers_removed", r.outliers_removed},
+            {"frames_used", r.frames_used},
+            {"frames_dropped", r.frames_dropped}}},
+          {"observability", observability_json(r.observability)}};
 }
 
-std::string result_to_yaml(const CalibrationResult& r) {
+std::string json_to_yaml(const json& j) {
   YAML::Emitter out;
-  emit_yaml(out, result_to_json(r));
+  emit_yaml(out, j);
   return std::string(out.c_str()) + "\n";
 }
+
+std::string result_to_yaml(const CalibrationResult& r) { return json_to_yaml(result_to_json(r)); }
 
 CalibrationResult result_from_json(const json& j, const std::string& file) {
   const Reader in(file);
@@ -223,6 +309,7 @@ CalibrationResult result_from_json(const json& j, const std::string& file) {
     c.sigma_rotation_rad = in.vector3(cj, where, "sigma_rotation_rad", true);
     c.sigma_translation_m = in.vector3(cj, where, "sigma_translation_m", true);
     c.sigma_timeshift_s = in.non_negative(cj, where, "sigma_timeshift_s");
+    if (cj.contains("sigma_line_delay")) c.sigma_line_delay = in.non_negative(cj, where, "sigma_line_delay");
     r.cameras.push_back(std::move(c));
   }
 
@@ -236,6 +323,27 @@ CalibrationResult result_from_json(const json& j, const std::string& file) {
   const json& residuals = in.key(j, "", "residuals");
   r.reprojection_rms_px = in.non_negative(residuals, "residuals", "reprojection_rms_px");
   r.normalized_cost = in.non_negative(residuals, "residuals", "normalized_cost");
+  // Keys added after the conventions' first set: optional, so that older results still read.
+  const auto optional_number = [&](const char* name, double* value) {
+    if (residuals.contains(name)) *value = in.non_negative(residuals, "residuals", name);
+  };
+  const auto optional_count = [&](const char* name, int* value) {
+    if (!residuals.contains(name)) return;
+    const json& count = residuals[name];
+    if (!count.is_number_integer() || count.get<int64_t>() < 0 || count.get<int64_t>() > INT32_MAX) {
+      in.fail(std::string("residuals.") + name, "expected a non-negative integer, got " + count.dump());
+    }
+    *value = count.get<int>();
+  };
+  optional_number("visual_normalized_cost", &r.visual_normalized_cost);
+  optional_number("gyro_rms_rad_s", &r.imu_residuals.gyro_rms_rad_s);
+  optional_number("accel_rms_m_s2", &r.imu_residuals.accel_rms_m_s2);
+  optional_number("imu_normalized_cost", &r.imu_residuals.normalized_cost);
+  optional_number("pixel_sigma_px", &r.pixel_sigma_px);
+  optional_count("outliers_removed", &r.outliers_removed);
+  optional_count("frames_used", &r.frames_used);
+  optional_count("frames_dropped", &r.frames_dropped);
+  if (j.contains("observability")) r.observability = read_observability(in, j["observability"]);
   return r;
 }
 

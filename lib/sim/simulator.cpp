@@ -62,7 +62,8 @@ class CornerProjector {
         R_cam_imu_(c.T_cam_imu.topLeftCorner<3, 3>()),
         t_cam_imu_(c.T_cam_imu.topRightCorner<3, 1>()),
         line_delay_(c.line_delay),
-        half_height_(0.5 * camera.height()) {}
+        half_height_(0.5 * camera.height()),
+        printed_side_z_(c.target.type == VIC_TARGET_CHECKERBOARD ? -1.0 : 1.0) {}
 
   // p_W at exposure mid-time t_mid (IMU clock): row v is exposed at t_mid + (v - H/2) line_delay.
   Projection project(const Eigen::Vector3d& p_W, double t_mid) const {
@@ -90,7 +91,8 @@ class CornerProjector {
     // T_W_C = T_W_B T_cam_imu^-1
     const Eigen::Matrix3d R_W_C = R_W_B * R_cam_imu_.transpose();
     const Eigen::Vector3d p_W_C = p_W_B - R_W_C * t_cam_imu_;
-    if ((R_T_W_ * p_W_C).z() <= 0.0) return false;  // behind the printed side (T's origin = W's origin)
+    // Behind the printed side (T's origin = W's origin): +z of an AprilGrid, -z of a checkerboard.
+    if (printed_side_z_ * (R_T_W_ * p_W_C).z() <= 0.0) return false;
     const Eigen::Vector3d p_C = R_W_C.transpose() * (p_W - p_W_C);
     if (p_C.z() <= 0.0) return false;
     return camera_.project(p_C, uv);
@@ -103,6 +105,7 @@ class CornerProjector {
   Eigen::Vector3d t_cam_imu_;
   double line_delay_;
   double half_height_;
+  double printed_side_z_;  // the sign of z_T on the target's printed side
 };
 
 vic_imu_model imu_model_of(const SimConfig& c) {
@@ -267,6 +270,11 @@ Eigen::Matrix4d sim_T_world_target(const SimConfig& c) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() =
       R_W_tilted_target(c) * Eigen::AngleAxisd(c.target_roll_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (c.target.type == VIC_TARGET_CHECKERBOARD) {
+    // A checkerboard's z points into the board, its ids row-major from the top-left corner as the
+    // camera sees it (conventions, vic.h "Target detection"): the same board, T turned by pi about x.
+    T.topLeftCorner<3, 3>() *= Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  }
   return T;  // T's origin = W's origin (conventions)
 }
 

@@ -65,7 +65,8 @@ struct SimOutput {
 // The pieces of a simulation, for the renderer and for tests.
 // T_W_T: T's origin is W's origin; the target stands vertically (its y axis up, its normal z toward
 // the viewer), tilted by target_tilt_rad about its x axis (> 0: facing up; pi/2: lying face-up) and
-// rolled by target_roll_rad about its normal.
+// rolled by target_roll_rad about its normal. A checkerboard's T is then turned by pi about its x
+// axis (y down, z into the board away from the viewer), as the detector numbers its corners.
 Eigen::Matrix4d sim_T_world_target(const SimConfig& config);
 // The body trajectory: the camera looks at the target's centre from its front, upright relative to
 // the tilted (unrolled) target.

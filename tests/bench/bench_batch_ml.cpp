@@ -1,6 +1,6 @@
 // Benchmark of the batch-ml backend: prints the figures of its acceptance (issue 3).
 //
-//   bench_batch_ml [speed] [euroc] [montecarlo [SEEDS]] [bad]     (no argument: all, 100 seeds)
+//   bench_batch_ml [speed] [euroc] [extensions] [montecarlo [SEEDS]] [bad]   (no argument: all, 100 seeds)
 //
 //  speed       the full EuRoC imu_april cam0 dataset with scale-misalignment-gsens: wall and CPU
 //              time of loading and of each stage, peak memory; the two sparse solvers compared;
@@ -8,6 +8,8 @@
 //  euroc       Nikolic 2016 Table III on EuRoC: calibrated ("intr. off") and
 //              scale-misalignment-gsens ("intr. on"), the whole sequence and the windows 1-24 s,
 //              24-47 s, 47-70 s, against EuRoC's published cam0 extrinsics and basalt's.
+//  extensions  the same with the camera intrinsics and / or the line delay free, and the score
+//              tests and cost parts of the two base fits.
 //  montecarlo  simulated MPU9150-grade data (Nikolic 2016 Table II noise, 400 Hz IMU, 20 Hz camera,
 //              20 s, Table V-sized scale/misalignment, small g-sensitivity, 3 ms shift): RMS error,
 //              mean error / sigma and std / reported sigma over the seeds.
@@ -192,7 +194,15 @@ void bench_speed() {
 
 // ------------------------------------------------------------------------------------------------
 
-void bench_euroc() {
+struct EurocVariant {
+  vic_imu_model model;
+  unsigned extra_groups;
+  const char* label;
+  bool huber = false;            // Huber loss at 3 sigma, camera-only pre-filter kept
+  double imu_noise_scale = 1.0;  // CalibrationOptions::imu_noise_scale
+};
+
+void bench_euroc(bool extensions) {
   std::printf("== EuRoC imu_april cam0 (Nikolic 2016 Table III analogue) ==\n");
   const Dataset full = load_dataset(data_dir());
   const Eigen::Matrix4d T_ref = euroc_T_imu_cam();
@@ -202,18 +212,64 @@ void bench_euroc() {
               "EuRoC vs basalt %.2f mrad\n",
               1e3 * p_euroc.x(), 1e3 * p_euroc.y(), 1e3 * p_euroc.z(), 1e3 * kBasaltP.x(), 1e3 * kBasaltP.y(),
               1e3 * kBasaltP.z(), 1e3 * Log(R_euroc.transpose() * basalt_R_imu_cam()).norm());
-  std::printf(" %-24s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %6s\n", "model", "window", "p_imu_cam [mm]",
-              "sigma [mm]", "d_EuRoC", "d_basalt", "rot_EuRoC", "rot_bas.", "sig_rot", "ts [ms]", "cost");
-  std::printf(" %-24s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %6s\n", "", "", "", "", "[mm]", "[mm]", "[mrad]",
-              "[mrad]", "[mrad]", "", "");
-  for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
+  if (extensions) {
+    // What the base fits' score tests say about the groups they hold fixed.
+    for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
+      CalibrationOptions o;
+      o.imu_model = model;
+      o.score_tests = true;
+      const CalibrationResult r = calibrate(full, VIC_BACKEND_BATCH_ML, o);
+      o.score_tests = false;
+      const CalibrationResult plain = calibrate(full, VIC_BACKEND_BATCH_ML, o);
+      std::printf(" %s fit: runtime %.3f s with the score tests, %.3f s without (cpu time of the process: see speed)\n",
+                  imu_model_name(model), r.runtime_s, plain.runtime_s);
+      std::printf(" score tests of the %s fit (all frames; statistic / dof):", imu_model_name(model));
+      for (const ScoreTest& t : r.score_tests) std::printf(" %s %.1f/%d", t.name.c_str(), t.statistic, t.dof);
+      std::printf("\n");
+      std::printf("  cost parts per row: visual %.3f, gyro white %.3f, accel white %.3f, gyro walk %.3f, accel walk %.3f\n",
+                  r.cost_parts.visual / r.cost_parts.visual_rows, r.cost_parts.gyro_white / r.cost_parts.gyro_white_rows,
+                  r.cost_parts.accel_white / r.cost_parts.accel_white_rows,
+                  r.cost_parts.gyro_bias_walk / r.cost_parts.gyro_bias_walk_rows,
+                  r.cost_parts.accel_bias_walk / r.cost_parts.accel_bias_walk_rows);
+    }
+  }
+  std::printf(" %-34s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %8s %6s\n", "model", "window", "p_imu_cam [mm]",
+              "sigma [mm]", "d_EuRoC", "d_basalt", "rot_EuRoC", "rot_bas.", "sig_rot", "ts [ms]", "ld[us]", "cost");
+  std::printf(" %-34s %-10s %-26s %-20s %9s %9s %9s %9s %9s %8s %8s %6s\n", "", "", "", "", "[mm]", "[mm]", "[mrad]",
+              "[mrad]", "[mrad]", "", "", "");
+  const unsigned kIntr = param_group_bit(ParamGroup::kCameraIntrinsics);
+  const unsigned kLd = param_group_bit(ParamGroup::kLineDelay);
+  const unsigned kGyroSm = param_group_bit(ParamGroup::kGyroScale) | param_group_bit(ParamGroup::kGyroMisalignment);
+  std::vector<EurocVariant> variants = {{VIC_IMU_CALIBRATED, 0, "calibrated"},
+                                        {VIC_IMU_SCALE_MISALIGNMENT_GSENS, 0, "scale-misalignment-gsens"}};
+  if (extensions) {
+    variants = {{VIC_IMU_CALIBRATED, 0, "calibrated"},
+                {VIC_IMU_CALIBRATED, kIntr, "calibrated +intrinsics"},
+                {VIC_IMU_CALIBRATED, kLd, "calibrated +line_delay"},
+                {VIC_IMU_CALIBRATED, kIntr | kLd, "calibrated +intrinsics +line_delay"},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, 0, "sm-gsens"},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, kIntr, "sm-gsens +intrinsics"},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, kLd, "sm-gsens +line_delay"},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, kIntr | kLd, "sm-gsens +intrinsics +line_delay"},
+                {VIC_IMU_CALIBRATED, kGyroSm, "calibrated +gyro_scale +gyro_mis."},
+                {VIC_IMU_CALIBRATED, kGyroSm | kIntr, "calibrated +gyro S_g +intrinsics"},
+                {VIC_IMU_SCALE_MISALIGNMENT, 0, "scale-misalignment"},
+                {VIC_IMU_CALIBRATED, 0, "calibrated huber", true},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, 0, "sm-gsens huber", true},
+                {VIC_IMU_CALIBRATED, 0, "calibrated imu noise x2", false, 2.0},
+                {VIC_IMU_SCALE_MISALIGNMENT_GSENS, 0, "sm-gsens imu noise x2", false, 2.0}};
+  }
+  for (const EurocVariant& v : variants) {
     std::vector<Eigen::Vector3d> p_windows;
     std::vector<Eigen::Matrix3d> R_windows;
     const double windows[4][2] = {{0.0, 1e9}, {1.0, 24.0}, {24.0, 47.0}, {47.0, 70.0}};
     for (int w = 0; w < 4; ++w) {
       const Dataset d = w == 0 ? full : window(full, windows[w][0], windows[w][1]);
       CalibrationOptions o;
-      o.imu_model = model;
+      o.imu_model = v.model;
+      o.extra_groups = v.extra_groups;
+      o.imu_noise_scale = v.imu_noise_scale;
+      if (v.huber) o.robust_loss = CalibrationOptions::RobustLoss::kHuber;
       char label[32];
       if (w == 0) {
         std::snprintf(label, sizeof label, "all");
@@ -225,17 +281,24 @@ void bench_euroc() {
         const Eigen::Vector3d p = p_imu_cam(r);
         const Eigen::Matrix3d R = R_imu_cam(r);
         const Eigen::Vector3d s = 1e3 * r.cameras[0].sigma_translation_m;
-        std::printf(" %-24s %-10s (%7.2f, %7.2f, %6.2f) (%5.2f, %5.2f, %5.2f) %9.2f %9.2f %9.2f %9.2f %9.3f %8.3f %6.3f\n",
-                    imu_model_name(model), label, 1e3 * p.x(), 1e3 * p.y(), 1e3 * p.z(), s.x(), s.y(), s.z(),
+        std::printf(" %-34s %-10s (%7.2f, %7.2f, %6.2f) (%5.2f, %5.2f, %5.2f) %9.2f %9.2f %9.2f %9.2f %9.3f %8.3f %8.2f %6.3f\n",
+                    v.label, label, 1e3 * p.x(), 1e3 * p.y(), 1e3 * p.z(), s.x(), s.y(), s.z(),
                     1e3 * (p - p_euroc).norm(), 1e3 * (p - kBasaltP).norm(), 1e3 * Log(R_euroc.transpose() * R).norm(),
                     1e3 * Log(basalt_R_imu_cam().transpose() * R).norm(), 1e3 * r.cameras[0].sigma_rotation_rad.norm(),
-                    1e3 * r.cameras[0].timeshift_cam_imu, r.normalized_cost);
+                    1e3 * r.cameras[0].timeshift_cam_imu, 1e6 * r.cameras[0].line_delay.value_or(0.0), r.normalized_cost);
+        if (v.extra_groups & kIntr) {
+          const Eigen::VectorXd& c = r.cameras[0].camera->params();
+          std::printf("   intrinsics: f (%.2f, %.2f) c (%.2f, %.2f) k (%.4f, %.4f, %.5f, %.5f); camchain f (%.2f, %.2f) c (%.2f, %.2f)\n",
+                      c(0), c(1), c(2), c(3), c(4), c(5), c(6), c(7), full.cameras[0].model->params()(0),
+                      full.cameras[0].model->params()(1), full.cameras[0].model->params()(2),
+                      full.cameras[0].model->params()(3));
+        }
         if (w > 0) {
           p_windows.push_back(p);
           R_windows.push_back(R);
         }
       } catch (const Error& e) {
-        std::printf(" %-24s %-10s failed: %s\n", imu_model_name(model), label, e.what());
+        std::printf(" %-34s %-10s failed: %s\n", v.label, label, e.what());
       }
     }
     double dp = 0.0, dr = 0.0;
@@ -245,8 +308,7 @@ void bench_euroc() {
         dr = std::max(dr, Log(R_windows[i].transpose() * R_windows[j]).norm());
       }
     }
-    std::printf(" %-24s windows agree within %.2f mm and %.2f mrad (goal 2 mm, 2 mrad)\n", imu_model_name(model),
-                1e3 * dp, 1e3 * dr);
+    std::printf(" %-34s windows agree within %.2f mm and %.2f mrad (goal 2 mm, 2 mrad)\n", v.label, 1e3 * dp, 1e3 * dr);
   }
   std::printf("\n");
 }
@@ -348,24 +410,26 @@ void bench_bad() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool speed = argc == 1, euroc = argc == 1, montecarlo = argc == 1, bad = argc == 1;
+  bool speed = argc == 1, euroc = argc == 1, extensions = argc == 1, montecarlo = argc == 1, bad = argc == 1;
   int seeds = 100;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "speed") speed = true;
     else if (a == "euroc") euroc = true;
+    else if (a == "extensions") extensions = true;
     else if (a == "bad") bad = true;
     else if (a == "montecarlo") {
       montecarlo = true;
       if (i + 1 < argc && std::atoi(argv[i + 1]) > 0) seeds = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [speed] [euroc] [montecarlo [SEEDS]] [bad]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [speed] [euroc] [extensions] [montecarlo [SEEDS]] [bad]\n", argv[0]);
       return 2;
     }
   }
   try {
     if (speed) bench_speed();
-    if (euroc) bench_euroc();
+    if (euroc && !extensions) bench_euroc(false);
+    if (extensions) bench_euroc(true);
     if (montecarlo) bench_montecarlo(seeds);
     if (bad) bench_bad();
   } catch (const Error& e) {

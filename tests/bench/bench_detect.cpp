@@ -1,6 +1,10 @@
 // Detection speed (issue 5, acceptance 4): frames/s on one core for 752x480 frames (EuRoC cam0,
 // blur 0.7 px, grey noise 2) of the Kalibr AprilGrid and of a checkerboard, both cores in parallel,
 // the real EuRoC images, and the renderer. Prints figures; never fails.
+// `bench_detect aprilgrid [N]` runs the AprilGrid's one-core figure alone (on N frames, default 60),
+// for instruction counts that do not depend on the machine's load:
+//   valgrind --tool=callgrind --toggle-collect='vic::AprilGridDetector::detect*' bench_detect aprilgrid 20
+// (Ir / (N + 1): instructions per frame, the warm-up frame included).
 #include <time.h>
 
 #include <algorithm>
@@ -115,13 +119,18 @@ void bench_parallel(const char* name, const Target& target, const std::shared_pt
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   const auto camera = euroc_cam0();
-  const int n = 60;
+  const bool grid_only = argc > 1 && std::string(argv[1]) == "aprilgrid";
+  const int n = grid_only && argc > 2 ? std::max(1, std::atoi(argv[2])) : 60;
   const Target grid = Target::aprilgrid(6, 6, 0.088, 0.3, 2);
   const Target board = Target::checkerboard(6, 7, 0.06, 0.06);
   double grid_render_ms, board_render_ms;
   const std::vector<cv::Mat> grid_images = render_views(camera, grid, n, &grid_render_ms);
+  if (grid_only) {
+    bench_one_core("AprilGrid 6x6 (decimate 3, default)", grid, camera, grid_images, DetectOptions());
+    return 0;
+  }
   const std::vector<cv::Mat> board_images = render_views(camera, board, n, &board_render_ms);
   std::printf("bench_detect: %d rendered 752x480 frames each (EuRoC cam0, blur 0.7 px, noise 2)\n", n);
   std::printf("%-34s %8.2f ms/frame CPU (AprilGrid), %.2f ms/frame (checkerboard)\n", "render (4x4 supersampling)",

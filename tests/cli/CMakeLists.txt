@@ -6,6 +6,8 @@ endif()
 set(VIC_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH
     "Python 3 with numpy, PyYAML and pytest for the CLI tests")
 file(GLOB _cli_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
+# Tests that render images end to end: seconds in Release, many minutes in the Debug sanitizer build.
+set(_cli_no_sanitizer_tests test_detect_end_to_end)
 foreach(test_path ${_cli_tests})
   get_filename_component(test_file ${test_path} NAME_WE)
   add_test(NAME cli.${test_file}
@@ -15,4 +17,7 @@ foreach(test_path ${_cli_tests})
   set_tests_properties(cli.${test_file} PROPERTIES
     ENVIRONMENT "VIC_CLI=$<TARGET_FILE:vic_cli>"
     TIMEOUT 600)
+  if(test_file IN_LIST _cli_no_sanitizer_tests)
+    set_tests_properties(cli.${test_file} PROPERTIES LABELS no-sanitizer)
+  endif()
 endforeach()

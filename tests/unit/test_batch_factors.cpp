@@ -142,7 +142,7 @@ TEST(BatchFactors, InertialJacobiansMatchFiniteDifferences) {
     Vector15d dc = Vector15d::Zero();
     dc.head<9>() = d.segment<9>(15);
     apply_state_step(dc, &o.cur);
-    VectorFullParams dp = VectorFullParams::Zero();
+    VectorFullParams dp = VectorFullParams::Zero(kFixedParamDim);
     dp.segment(param_group_offset(ParamGroup::kGravityDirection), 2 + kImuParamDim) = d.tail(2 + kImuParamDim);
     apply_parameter_step(dp, &o.params);
     return o;
@@ -168,7 +168,7 @@ TEST(BatchFactors, GravityTiltKeepsMagnitude) {
   BatchParameters p;
   p.gravity = 9.81;
   p.R_T_W = Exp(Eigen::Vector3d(0.1, 0.2, -0.3));
-  VectorFullParams d = VectorFullParams::Zero();
+  VectorFullParams d = VectorFullParams::Zero(kFixedParamDim);
   d.segment<2>(param_group_offset(ParamGroup::kGravityDirection)) << 0.05, -0.02;
   apply_parameter_step(d, &p);
   EXPECT_NEAR(p.g_T().norm(), 9.81, 1e-12);
@@ -176,7 +176,7 @@ TEST(BatchFactors, GravityTiltKeepsMagnitude) {
   BatchParameters q = p;
   auto g_of = [&](const Eigen::Vector2d& t) -> Eigen::Vector3d {
     BatchParameters r = q;
-    VectorFullParams dd = VectorFullParams::Zero();
+    VectorFullParams dd = VectorFullParams::Zero(kFixedParamDim);
     dd.segment<2>(param_group_offset(ParamGroup::kGravityDirection)) = t;
     apply_parameter_step(dd, &r);
     return r.g_T();

@@ -270,7 +270,7 @@ TEST(BatchMl, FixedGroupsKeepTheirValues) {
   EXPECT_EQ(r.imu.S_g, Eigen::Matrix3d::Identity());  // the calibrated model
 }
 
-TEST(BatchMl, DeterministicAndEkfPemNotImplemented) {
+TEST(BatchMl, Deterministic) {
   const SimOutput sim = simulate(mpu9150_config(8, 6.0));
   const CalibrationResult a = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, gsens_options());
   const CalibrationResult b = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, gsens_options());
@@ -278,12 +278,6 @@ TEST(BatchMl, DeterministicAndEkfPemNotImplemented) {
   EXPECT_EQ(a.cameras[0].timeshift_cam_imu, b.cameras[0].timeshift_cam_imu);
   EXPECT_EQ(a.parameter_covariance, b.parameter_covariance);
   EXPECT_EQ(a.imu.T_g, b.imu.T_g);
-  try {
-    calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, CalibrationOptions());
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.status(), VIC_ERROR_NOT_IMPLEMENTED);
-  }
 }
 
 TEST(BatchMl, LevenbergMarquardtRecoversFromAPoorStart) {

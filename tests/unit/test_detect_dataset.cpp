@@ -3,6 +3,9 @@
 // unreadable and wrongly sized images are bad input naming the file; blank images are counted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -115,6 +118,41 @@ TEST_F(DetectDataset, FramesInImageOrderWhateverTheThreads) {
       EXPECT_EQ(reloaded.cameras[0].frames[k].observations[i].uv, frames[k].observations[i].uv);
     }
   }
+}
+
+// The progress: on the calling thread, counts increasing to the number of images, and the same
+// frames as without it.
+TEST_F(DetectDataset, ProgressOnTheCallersThreadUpToEveryImage) {
+  Dataset with = load_dataset(dir_.string());
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<size_t> reported;
+  bool other_thread = false;
+  detect_camera(&with, 0, DetectOptions(), 2, [&](size_t done, size_t total) {
+    other_thread = other_thread || std::this_thread::get_id() != caller;
+    EXPECT_EQ(total, static_cast<size_t>(kViews + 2));
+    reported.push_back(done);
+  });
+  EXPECT_FALSE(other_thread);
+  ASSERT_FALSE(reported.empty());
+  EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end()));
+  EXPECT_EQ(std::adjacent_find(reported.begin(), reported.end()), reported.end());  // no repeats
+  EXPECT_EQ(reported.back(), static_cast<size_t>(kViews + 2));
+  Dataset without = load_dataset(dir_.string());
+  detect_camera(&without, 0, DetectOptions(), 1);
+  ASSERT_EQ(with.cameras[0].frames.size(), without.cameras[0].frames.size());
+  for (size_t k = 0; k < without.cameras[0].frames.size(); ++k) {
+    EXPECT_EQ(with.cameras[0].frames[k].observations.size(), without.cameras[0].frames[k].observations.size());
+  }
+}
+
+TEST_F(DetectDataset, ProgressStopsAtAMissingImage) {
+  Dataset d = load_dataset(dir_.string());
+  fs::remove(image(2));
+  size_t calls = 0;
+  test::expect_bad_input([&] { detect_camera(&d, 0, DetectOptions(), 2, [&](size_t, size_t) { ++calls; }); },
+                         image(2), "no such image");
+  EXPECT_LT(calls, static_cast<size_t>(kViews + 2));
+  EXPECT_TRUE(d.cameras[0].frames.empty());
 }
 
 TEST_F(DetectDataset, MissingImageIsBadInputNamingIt) {

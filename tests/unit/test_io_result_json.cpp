@@ -24,6 +24,18 @@ const std::set<std::string> kCameraKeys = {"name",          "T_cam_imu",        
 const std::set<std::string> kImuKeys = {"gyro_scale_misalignment", "gyro_g_sensitivity", "accel_scale_misalignment",
                                         "gyro_bias", "accel_bias"};
 const std::set<std::string> kResidualKeys = {"reprojection_rms_px", "normalized_cost"};
+// The keys added since (conventions: "keys are stable, more may be added").
+const std::set<std::string> kAddedTopKeys = {"observability"};
+const std::set<std::string> kAddedResidualKeys = {"visual_normalized_cost", "gyro_rms_rad_s",   "accel_rms_m_s2",
+                                                  "imu_normalized_cost",    "pixel_sigma_px",   "outliers_removed",
+                                                  "frames_used",            "frames_dropped"};
+const std::set<std::string> kGroupKeys = {"name",        "dimension", "estimated",     "observable", "sigma",
+                                          "worst_sigma", "threshold", "missing_motion"};
+
+std::set<std::string> united(std::set<std::string> a, const std::set<std::string>& b) {
+  a.insert(b.begin(), b.end());
+  return a;
+}
 
 std::set<std::string> keys(const json& object) {
   std::set<std::string> result;
@@ -61,6 +73,35 @@ CalibrationResult sample_result() {
   r.gravity_target << 0.1, -0.2, -9.807;
   r.reprojection_rms_px = 0.31;
   r.normalized_cost = 1.02;
+  r.visual_normalized_cost = 0.97;
+  r.imu_residuals.gyro_rms_rad_s = 1.0 / 3.0 * 1e-3;
+  r.imu_residuals.accel_rms_m_s2 = 0.0123;
+  r.imu_residuals.normalized_cost = 1.1;
+  r.pixel_sigma_px = 0.42;
+  r.outliers_removed = 3;
+  r.frames_used = 1201;
+  r.frames_dropped = 7;
+  ParameterGroupReport shift;
+  shift.name = "timeshift";
+  shift.dimension = 1;
+  shift.estimated = true;
+  shift.sigma = Eigen::VectorXd::Constant(1, 1e-5);
+  shift.worst_sigma = 1e-5;
+  shift.threshold = 0.02;
+  ParameterGroupReport lever;
+  lever.name = "extrinsic_translation";
+  lever.dimension = 3;
+  lever.estimated = true;
+  lever.observable = false;
+  lever.sigma = Eigen::Vector3d(0.001, 0.5, 0.002);
+  lever.worst_sigma = 0.5;
+  lever.threshold = 0.1;
+  lever.missing_motion = "rotate about the IMU's y axis";
+  ParameterGroupReport fixed;
+  fixed.name = "gyro_g_sensitivity";
+  fixed.dimension = 9;
+  fixed.sigma = Eigen::VectorXd::Zero(9);
+  r.observability = {shift, lever, fixed};
   return r;
 }
 
@@ -88,15 +129,50 @@ void expect_same_result(const CalibrationResult& a, const CalibrationResult& b) 
   EXPECT_EQ(a.gravity_target, b.gravity_target);
   EXPECT_EQ(a.reprojection_rms_px, b.reprojection_rms_px);
   EXPECT_EQ(a.normalized_cost, b.normalized_cost);
+  EXPECT_EQ(a.visual_normalized_cost, b.visual_normalized_cost);
+  EXPECT_EQ(a.imu_residuals.gyro_rms_rad_s, b.imu_residuals.gyro_rms_rad_s);
+  EXPECT_EQ(a.imu_residuals.accel_rms_m_s2, b.imu_residuals.accel_rms_m_s2);
+  EXPECT_EQ(a.imu_residuals.normalized_cost, b.imu_residuals.normalized_cost);
+  EXPECT_EQ(a.pixel_sigma_px, b.pixel_sigma_px);
+  EXPECT_EQ(a.outliers_removed, b.outliers_removed);
+  EXPECT_EQ(a.frames_used, b.frames_used);
+  EXPECT_EQ(a.frames_dropped, b.frames_dropped);
+  ASSERT_EQ(a.observability.size(), b.observability.size());
+  for (size_t g = 0; g < a.observability.size(); ++g) {
+    EXPECT_EQ(a.observability[g].name, b.observability[g].name);
+    EXPECT_EQ(a.observability[g].dimension, b.observability[g].dimension);
+    EXPECT_EQ(a.observability[g].estimated, b.observability[g].estimated);
+    EXPECT_EQ(a.observability[g].observable, b.observability[g].observable);
+    EXPECT_EQ(a.observability[g].sigma, b.observability[g].sigma);
+    EXPECT_EQ(a.observability[g].worst_sigma, b.observability[g].worst_sigma);
+    EXPECT_EQ(a.observability[g].threshold, b.observability[g].threshold);
+    EXPECT_EQ(a.observability[g].missing_motion, b.observability[g].missing_motion);
+  }
 }
 
-TEST(ResultJson, KeysAreExactlyTheConventions) {
+TEST(ResultJson, KeysAreTheConventionsAndTheDocumentedAdditions) {
   const json j = result_to_json(sample_result());
-  EXPECT_EQ(keys(j), kTopKeys);
+  EXPECT_EQ(keys(j), united(kTopKeys, kAddedTopKeys));
   ASSERT_EQ(j["cameras"].size(), 2u);
   for (const json& cam : j["cameras"]) EXPECT_EQ(keys(cam), kCameraKeys);
   EXPECT_EQ(keys(j["imu"]), kImuKeys);
-  EXPECT_EQ(keys(j["residuals"]), kResidualKeys);
+  EXPECT_EQ(keys(j["residuals"]), united(kResidualKeys, kAddedResidualKeys));
+  ASSERT_EQ(j["observability"].size(), 3u);
+  for (const json& group : j["observability"]) EXPECT_EQ(keys(group), kGroupKeys);
+  EXPECT_TRUE(j["residuals"]["frames_used"].is_number_integer());
+  EXPECT_EQ(j["observability"][1]["sigma"].size(), 3u);
+  EXPECT_EQ(j["observability"][1]["missing_motion"], "rotate about the IMU's y axis");
+  EXPECT_TRUE(j["observability"][0]["missing_motion"].is_null());
+}
+
+TEST(ResultJson, OlderResultsWithoutTheAddedKeysStillRead) {
+  json j = result_to_json(sample_result());
+  j.erase("observability");
+  for (const std::string& key : kAddedResidualKeys) j["residuals"].erase(key);
+  const CalibrationResult r = result_from_json(j, "old.json");
+  EXPECT_TRUE(r.observability.empty());
+  EXPECT_EQ(r.frames_used, 0);
+  EXPECT_EQ(r.reprojection_rms_px, 0.31);
 }
 
 TEST(ResultJson, ValuesAndLayout) {
@@ -140,7 +216,7 @@ TEST(ResultJson, YamlHoldsTheSameContent) {
   const YAML::Node y = YAML::Load(result_to_yaml(r));
   std::set<std::string> top;
   for (const auto& kv : y) top.insert(kv.first.as<std::string>());
-  EXPECT_EQ(top, kTopKeys);
+  EXPECT_EQ(top, united(kTopKeys, kAddedTopKeys));
   EXPECT_EQ(y["backend"].as<std::string>(), "ekf-pem");
   EXPECT_EQ(y["imu_model"].as<std::string>(), "scale-misalignment-gsens");
   EXPECT_EQ(y["converged"].as<bool>(), true);
@@ -200,6 +276,16 @@ TEST(ResultJson, BadInputNamesTheFileAndKey) {
   j["cameras"] = json::object();
   fails(j, "cameras: expected an array");
   fails(json::array(), "expected a JSON object");
+  // The added keys are checked when present.
+  j = good;
+  j["residuals"]["frames_used"] = -1;
+  fails(j, "residuals.frames_used: expected a non-negative integer");
+  j = good;
+  j["observability"][1].erase("threshold");
+  fails(j, "observability[1]: missing key 'threshold'");
+  j = good;
+  j["observability"][0]["estimated"] = 1;
+  fails(j, "observability[0].estimated: expected true or false");
 }
 
 }  // namespace

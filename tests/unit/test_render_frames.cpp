@@ -35,9 +35,9 @@ class RenderFrames : public test::IoTest {
     }
     const CameraDetectionStats stats = detect_camera(&d, 0, DetectOptions(), 0);
     EXPECT_EQ(stats.images, images);
-    std::map<std::pair<int64_t, int32_t>, Eigen::Vector2d> detected;
+    std::map<std::pair<int64_t, int32_t>, Observation> detected;
     for (const Frame& f : d.cameras[0].frames) {
-      for (const Observation& o : f.observations) detected[{f.t_ns, o.point_id}] = o.uv;
+      for (const Observation& o : f.observations) detected[{f.t_ns, o.point_id}] = o;
     }
     size_t total = 0, found = 0;
     double sum_sq = 0.0;
@@ -47,7 +47,8 @@ class RenderFrames : public test::IoTest {
         const auto it = detected.find({f.t_ns, o.point_id});
         if (it == detected.end()) continue;
         ++found;
-        const double e = (it->second - o.uv).norm();
+        EXPECT_EQ(it->second.p_T, o.p_T) << "frame " << f.t_ns << " point " << o.point_id;
+        const double e = (it->second.uv - o.uv).norm();
         EXPECT_LT(e, 0.3) << "frame " << f.t_ns << " point " << o.point_id;
         sum_sq += e * e;
       }
@@ -64,6 +65,17 @@ TEST_F(RenderFrames, GlobalShutterImagesGiveTheSimulatedCorners) {
 TEST_F(RenderFrames, RollingShutterImagesGiveTheSimulatedCorners) {
   // 80 us per row: the bottom row is exposed 38 ms after the top one.
   expect_detections_are_the_simulated_corners(simulate_with_images("duration_s: 1.0\nline_delay: 8.0e-5\n"));
+}
+
+// The simulator views a checkerboard from the side its ids are numbered for (z into the board, id 0
+// at the top-left as the camera sees it): detection gives the simulator's ids and target positions,
+// not their mirror images.
+TEST_F(RenderFrames, CheckerboardImagesGiveTheSimulatedIdsAndPositions) {
+  const std::vector<Frame> simulated = simulate_with_images(
+      "duration_s: 1.0\ntarget:\n  target_type: checkerboard\n  targetRows: 6\n  targetCols: 7\n"
+      "  rowSpacingMeters: 0.06\n  colSpacingMeters: 0.06\n");
+  ASSERT_FALSE(simulated.empty());
+  expect_detections_are_the_simulated_corners(simulated);
 }
 
 TEST_F(RenderFrames, SameConfigurationSameImages) {

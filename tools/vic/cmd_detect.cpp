@@ -1,11 +1,14 @@
 // `vic detect DATASET`: detects the target (target.yaml) in every camera's images
-// (mav0/camN/data.csv) and writes mav0/camN/corners.csv; an existing corners.csv is kept unless
-// --redetect. One summary line per camera on stdout, progress on stderr.
+// (mav0/camN/data.csv) and writes mav0/camN/corners.csv atomically; an existing corners.csv (an
+// earlier detection, or a simulator's or pre-extracted corners) is kept unless --redetect. One
+// summary line per camera on stdout, progress on stderr.
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <string>
 
 #include "command.hpp"
+#include "detect_progress.hpp"
 
 namespace vic::cli {
 namespace {
@@ -15,26 +18,29 @@ class DetectCommand : public Command {
   void configure(CLI::App& app) override {
     app.add_option("DATASET", dataset_, "Dataset folder (EuRoC/ASL layout) with mav0/camN/data.csv and images")
         ->required();
-    app.add_flag("--redetect", redetect_, "Detect again and replace an existing mav0/camN/corners.csv");
+    app.add_flag("--redetect", redetect_,
+                 "Detect even where mav0/camN/corners.csv exists and replace it (written atomically: a new "
+                 "file renamed over the old one). Without it an existing corners.csv is kept as it is");
     app.add_option("--threads", threads_, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     app.add_option("--camchain", files_.camchain, "Kalibr camchain.yaml in place of the dataset's");
     app.add_option("--imu", files_.imu, "Kalibr imu.yaml in place of the dataset's");
     app.add_option("--target", files_.target, "Kalibr target.yaml in place of the dataset's");
+    app.add_flag("-v,--verbose", verbose_,
+                 "Progress on stderr every " + std::to_string(kProgressImages) +
+                     " images (also without it when stderr is a terminal)");
   }
 
   int run() override {
     std::cerr << "loading " << dataset_ << std::endl;
-    DatasetHandle dataset = DatasetHandle::load(dataset_, files_);
+    const DatasetHandle dataset = DatasetHandle::load(dataset_, files_);
     for (size_t camera = 0; camera < dataset.camera_count(); ++camera) {
       const std::string name = dataset.camera(camera).name;
       std::cerr << "detecting the target in " << name << "'s images" << std::endl;
       const auto start = std::chrono::steady_clock::now();
       const std::string corners = dataset_ + "/mav0/" + name + "/corners.csv";
       size_t counts[VIC_DETECT_NUM_COUNTS] = {};
-      const vic_status status = vic_detect_dataset(dataset.get(), camera, redetect_ ? 1 : 0, threads_,
-                                                   corners.c_str(), VIC_DETECT_NUM_COUNTS, counts);
-      if (status != VIC_OK) throw StatusError(status, vic_dataset_errmsg(dataset.get()));
+      detect_camera_images(dataset, camera, redetect_, threads_, corners.c_str(), verbose_, counts);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (counts[VIC_DETECT_KEPT] != 0) {
         std::cerr << "vic: " << corners << " exists; kept it (--redetect replaces it)" << std::endl;
@@ -57,9 +63,12 @@ class DetectCommand : public Command {
   DatasetFileOverrides files_;
   bool redetect_ = false;
   int threads_ = 0;
+  bool verbose_ = false;
 };
 
-const Registrar registrar("detect", "Detect the target in a dataset's images and write mav0/camN/corners.csv",
+const Registrar registrar("detect",
+                          "Detect the target in a dataset's images and write mav0/camN/corners.csv (an existing "
+                          "one is kept unless --redetect)",
                           [] { return std::make_unique<DetectCommand>(); });
 
 }  // namespace

@@ -1,0 +1,371 @@
+#include "io/kalibr_out.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "common/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/kalibr_yaml.hpp"
+#include "io/number_format.hpp"
+#include "io/yaml_file.hpp"
+
+namespace vic {
+namespace {
+
+// The topics kalibr_bagcreater gives a EuRoC folder's streams (Kalibr needs a camchain's rostopic).
+std::string camera_topic(const std::string& camera_name) { return "/" + camera_name + "/image_raw"; }
+constexpr const char* kImuTopic = "/imu0";
+
+bool is_lower_triangular(const Eigen::Matrix3d& M) { return M(0, 1) == 0.0 && M(0, 2) == 0.0 && M(1, 2) == 0.0; }
+
+bool is_calibrated(const ImuIntrinsics& imu) {
+  return imu.S_g == Eigen::Matrix3d::Identity() && imu.S_a == Eigen::Matrix3d::Identity() &&
+         imu.T_g == Eigen::Matrix3d::Zero();
+}
+
+std::shared_ptr<const CameraModel> camera_model_of(const CameraCalibration& camera, const Dataset& dataset) {
+  if (camera.camera) return camera.camera;
+  for (const CameraStream& stream : dataset.cameras) {
+    if (stream.name == camera.name && stream.model) return stream.model;
+  }
+  throw Error(VIC_ERROR_INVALID_ARGUMENT,
+              "Kalibr output: no intrinsics for " + camera.name + " (neither in the result nor in the dataset)");
+}
+
+void require_outputs(const CalibrationResult& result, const Dataset& dataset) {
+  if (result.cameras.empty()) throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: the result has no camera");
+  if (!dataset.has_imu_noise) throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: the dataset has no IMU noise");
+}
+
+Eigen::Matrix4d inverse_transform(const Eigen::Matrix4d& T) {
+  Eigen::Matrix4d inverse = Eigen::Matrix4d::Identity();
+  inverse.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
+  inverse.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  return inverse;
+}
+
+// --- YAML output ---------------------------------------------------------------------------------
+
+void emit_matrix(YAML::Emitter& out, const char* key, const Eigen::MatrixXd& M) {
+  out << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index c = 0; c < M.cols(); ++c) out << format_yaml_double(M(r, c));
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndSeq;
+}
+
+void emit_number(YAML::Emitter& out, const char* key, double value) {
+  out << YAML::Key << key << YAML::Value << format_yaml_double(value);
+}
+
+// --- text output ---------------------------------------------------------------------------------
+
+std::string text_matrix(const Eigen::MatrixXd& M, const std::string& indent) {
+  std::string out;
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    out += indent + (r == 0 ? "[[" : " [");
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      if (c > 0) out += ", ";
+      append_double(out, M(r, c));
+    }
+    out += r + 1 == M.rows() ? "]]\n" : "]\n";
+  }
+  return out;
+}
+
+std::string text_vector(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i > 0) out += ", ";
+    append_double(out, v[i]);
+  }
+  return out + "]";
+}
+
+std::string num(double value) { return format_double(value); }
+
+Eigen::Matrix3d matrix3(const YamlFile& file, const YamlValue& value) {
+  const std::vector<YamlValue> rows = file.elements(value);
+  if (rows.size() != 3) file.fail(value, "expected 3 rows of 3 numbers");
+  Eigen::Matrix3d M;
+  for (int r = 0; r < 3; ++r) {
+    const std::vector<double> row = file.as_doubles(rows[r]);
+    if (row.size() != 3) file.fail(rows[r], "expected 3 numbers");
+    for (int c = 0; c < 3; ++c) M(r, c) = row[c];
+  }
+  return M;
+}
+
+}  // namespace
+
+KalibrImuIntrinsics kalibr_imu_intrinsics(const ImuIntrinsics& imu) {
+  if (!is_lower_triangular(imu.S_g)) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: S_g is not lower triangular");
+  }
+  if (!(imu.S_a.determinant() > 0.0)) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: S_a has a determinant <= 0");
+  }
+  // S_a^T = Q_qr R_qr (Householder QR), so S_a = R_qr^T Q_qr^T: lower triangular times orthogonal.
+  const Eigen::HouseholderQR<Eigen::Matrix3d> qr(imu.S_a.transpose());
+  const Eigen::Matrix3d R_qr = qr.matrixQR().triangularView<Eigen::Upper>();
+  const Eigen::Matrix3d Q_qr = qr.householderQ();
+  Eigen::Matrix3d L = R_qr.transpose();
+  Eigen::Matrix3d Q = Q_qr.transpose();
+  // A positive diagonal of L (S_a = L D D Q with D = diag(+-1)); then det Q = det S_a / prod(L_ii) > 0.
+  for (int i = 0; i < 3; ++i) {
+    if (L(i, i) < 0.0) {
+      L.col(i) = -L.col(i);
+      Q.row(i) = -Q.row(i);
+    }
+  }
+  L(0, 1) = L(0, 2) = L(1, 2) = 0.0;  // +0 where a flipped column made -0
+  KalibrImuIntrinsics kalibr;
+  kalibr.M_accel = L;
+  kalibr.C_gyro_i = Q.transpose();  // R_i_B = Q, C_gyro_i = R_B_i
+  kalibr.M_gyro = imu.S_g;
+  kalibr.A = imu.T_g;
+  return kalibr;
+}
+
+ImuIntrinsics imu_intrinsics_from_kalibr(const KalibrImuIntrinsics& kalibr) {
+  ImuIntrinsics imu;
+  imu.S_g = kalibr.M_gyro;
+  imu.T_g = kalibr.A;
+  imu.S_a = kalibr.M_accel * kalibr.C_gyro_i.transpose();
+  return imu;
+}
+
+Eigen::Matrix4d kalibr_T_cam_imu(const Eigen::Matrix4d& T_cam_imu, const KalibrImuIntrinsics& kalibr) {
+  Eigen::Matrix4d T_cam_i = T_cam_imu;
+  T_cam_i.topLeftCorner<3, 3>() = T_cam_imu.topLeftCorner<3, 3>() * kalibr.C_gyro_i;  // R_cam_B R_B_i
+  return T_cam_i;
+}
+
+Eigen::Matrix4d T_cam_imu_from_kalibr(const Eigen::Matrix4d& kalibr_T_cam_i, const KalibrImuIntrinsics& kalibr) {
+  Eigen::Matrix4d T_cam_B = kalibr_T_cam_i;
+  T_cam_B.topLeftCorner<3, 3>() = kalibr_T_cam_i.topLeftCorner<3, 3>() * kalibr.C_gyro_i.transpose();
+  return T_cam_B;
+}
+
+KalibrImuFile read_kalibr_imu_file(const std::string& path) {
+  const YamlFile file(path);
+  file.entries(file.root());
+  const YamlValue imu0 = file.require(file.root(), "imu0");
+  file.entries(imu0);
+  KalibrImuFile out;
+  out.noise.gyroscope_noise_density = file.as_positive(file.require(imu0, "gyroscope_noise_density"));
+  out.noise.gyroscope_random_walk = file.as_positive(file.require(imu0, "gyroscope_random_walk"));
+  out.noise.accelerometer_noise_density = file.as_positive(file.require(imu0, "accelerometer_noise_density"));
+  out.noise.accelerometer_random_walk = file.as_positive(file.require(imu0, "accelerometer_random_walk"));
+  out.noise.update_rate = file.as_positive(file.require(imu0, "update_rate"));
+  if (const std::optional<YamlValue> offset = file.find(imu0, "time_offset")) out.time_offset = file.as_double(*offset);
+  const YamlValue model = file.require(imu0, "model");
+  out.model = file.as_string(model);
+  if (out.model == "scale-misalignment") {
+    const YamlValue accelerometers = file.require(imu0, "accelerometers");
+    const YamlValue gyroscopes = file.require(imu0, "gyroscopes");
+    out.intrinsics.M_accel = matrix3(file, file.require(accelerometers, "M"));
+    const YamlValue M_gyro = file.require(gyroscopes, "M");
+    out.intrinsics.M_gyro = matrix3(file, M_gyro);
+    if (!is_lower_triangular(out.intrinsics.M_gyro)) file.fail(M_gyro, "not lower triangular");
+    out.intrinsics.A = matrix3(file, file.require(gyroscopes, "A"));
+    const YamlValue C = file.require(gyroscopes, "C_gyro_i");
+    out.intrinsics.C_gyro_i = matrix3(file, C);
+    const Eigen::Matrix3d& R = out.intrinsics.C_gyro_i;
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0.0) {
+      file.fail(C, "not a rotation matrix (orthonormal with det +1)");
+    }
+  } else if (out.model != "calibrated") {
+    file.fail(model, "unsupported IMU model '" + out.model + "' (expected calibrated or scale-misalignment)");
+  }
+  return out;
+}
+
+std::string kalibr_camchain_imucam_yaml(const CalibrationResult& result, const Dataset& dataset) {
+  require_outputs(result, dataset);
+  const KalibrImuIntrinsics kalibr = kalibr_imu_intrinsics(result.imu);
+  std::vector<CamchainCamera> cameras;
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    const CameraCalibration& c = result.cameras[n];
+    CamchainCamera camera;
+    camera.name = "cam" + std::to_string(n);
+    camera.model = camera_model_of(c, dataset);
+    camera.T_cam_imu = kalibr_T_cam_imu(c.T_cam_imu, kalibr);
+    if (n > 0) camera.T_cn_cnm1 = c.T_cam_imu * inverse_transform(result.cameras[n - 1].T_cam_imu);
+    camera.timeshift_cam_imu = c.timeshift_cam_imu;
+    camera.cam_overlaps = std::vector<int>();
+    camera.rostopic = camera_topic(c.name);
+    cameras.push_back(std::move(camera));
+  }
+  return camchain_yaml(cameras);
+}
+
+std::string kalibr_imu_yaml(const CalibrationResult& result, const Dataset& dataset) {
+  require_outputs(result, dataset);
+  const KalibrImuIntrinsics kalibr = kalibr_imu_intrinsics(result.imu);
+  const ImuNoise& noise = dataset.imu_noise;
+  // Keys sorted as Kalibr's yaml.dump writes them.
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "imu0" << YAML::Value << YAML::BeginMap;
+  emit_matrix(out, "T_i_b", Eigen::Matrix4d::Identity());
+  emit_number(out, "accelerometer_noise_density", noise.accelerometer_noise_density);
+  emit_number(out, "accelerometer_random_walk", noise.accelerometer_random_walk);
+  const bool calibrated = is_calibrated(result.imu);
+  if (!calibrated) {
+    out << YAML::Key << "accelerometers" << YAML::Value << YAML::BeginMap;
+    emit_matrix(out, "M", kalibr.M_accel);
+    out << YAML::EndMap;
+  }
+  emit_number(out, "gyroscope_noise_density", noise.gyroscope_noise_density);
+  emit_number(out, "gyroscope_random_walk", noise.gyroscope_random_walk);
+  if (!calibrated) {
+    out << YAML::Key << "gyroscopes" << YAML::Value << YAML::BeginMap;
+    emit_matrix(out, "A", kalibr.A);
+    emit_matrix(out, "C_gyro_i", kalibr.C_gyro_i);
+    emit_matrix(out, "M", kalibr.M_gyro);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "model" << YAML::Value << (calibrated ? "calibrated" : "scale-misalignment");
+  out << YAML::Key << "rostopic" << YAML::Value << kImuTopic;
+  emit_number(out, "time_offset", 0.0);
+  emit_number(out, "update_rate", noise.update_rate);
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string kalibr_results_text(const CalibrationResult& result, const Dataset& dataset) {
+  require_outputs(result, dataset);
+  const KalibrImuIntrinsics kalibr = kalibr_imu_intrinsics(result.imu);
+  const ImuNoise& noise = dataset.imu_noise;
+  const bool calibrated = is_calibrated(result.imu);
+  std::ostringstream out;
+  // Per corner, Kalibr reports |e| (px) and sqrt(e^T R^-1 e); per inertial residual, |e|. vic keeps
+  // per-axis RMS figures, so these lines give the RMS of the same norms: sqrt(2) x the per-axis
+  // reprojection RMS, sqrt(2 x the visual cost per row), sqrt(3) x the per-axis inertial RMS. vic's
+  // inertial residuals are the mean rate and specific-force errors over each frame interval.
+  out << "Calibration results\n===================\n";
+  out << "Normalized Residuals\n----------------------------\n";
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    out << "Reprojection error (cam" << n << "):     rms " << num(std::sqrt(2.0 * result.visual_normalized_cost))
+        << "\n";
+  }
+  out << "Inertial error (imu0):          normalized cost per residual row "
+      << num(result.imu_residuals.normalized_cost) << "\n\n";
+  out << "Residuals\n----------------------------\n";
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    out << "Reprojection error (cam" << n << ") [px]:     rms " << num(std::sqrt(2.0) * result.reprojection_rms_px)
+        << "\n";
+  }
+  out << "Gyroscope error (imu0) [rad/s]:     rms " << num(std::sqrt(3.0) * result.imu_residuals.gyro_rms_rad_s)
+      << " (mean over each frame interval)\n";
+  out << "Accelerometer error (imu0) [m/s^2]: rms " << num(std::sqrt(3.0) * result.imu_residuals.accel_rms_m_s2)
+      << " (mean over each frame interval)\n";
+
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    const CameraCalibration& c = result.cameras[n];
+    const Eigen::Matrix4d T_ci = kalibr_T_cam_imu(c.T_cam_imu, kalibr);
+    out << "\nTransformation (cam" << n << "):\n-----------------------\n";
+    out << "T_ci:  (imu0 to cam" << n << "): \n" << text_matrix(T_ci, "");
+    out << "\nT_ic:  (cam" << n << " to imu0): \n" << text_matrix(inverse_transform(T_ci), "");
+    out << "\ntimeshift cam" << n << " to imu0: [s] (t_imu = t_cam + shift)\n" << num(c.timeshift_cam_imu) << "\n\n";
+  }
+  if (result.cameras.size() > 1) {
+    out << "Baselines:\n----------\n";
+    for (size_t n = 0; n + 1 < result.cameras.size(); ++n) {
+      const Eigen::Matrix4d T = result.cameras[n + 1].T_cam_imu * inverse_transform(result.cameras[n].T_cam_imu);
+      out << "Baseline (cam" << n << " to cam" << n + 1 << "): \n" << text_matrix(T, "");
+      out << "baseline norm:  " << num(T.topRightCorner<3, 1>().norm()) << " [m]\n\n";
+    }
+  }
+  out << "\nGravity vector in target coords: [m/s^2]\n" << text_vector(result.gravity_target) << "\n\n\n";
+
+  out << "Calibration configuration\n=========================\n\n";
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    const CameraModel& model = *camera_model_of(result.cameras[n], dataset);
+    const Eigen::VectorXd& params = model.params();
+    const int n_intrinsics = model.num_intrinsics();
+    out << "cam" << n << "\n-----\n";
+    out << "  Camera model: " << model.camera_model_name() << "\n";
+    out << "  Intrinsics: " << text_vector(params.head(n_intrinsics)) << "\n";
+    out << "  Distortion model: " << model.distortion_model_name() << "\n";
+    out << "  Distortion coefficients: " << text_vector(params.tail(model.num_params() - n_intrinsics)) << "\n";
+    out << "  Resolution: [" << model.width() << ", " << model.height() << "]\n";
+    if (dataset.has_target) {
+      const Target& t = dataset.target;
+      if (t.type == VIC_TARGET_APRILGRID) {
+        out << "  Type: aprilgrid\n  Tags: \n    Rows: " << t.rows << "\n    Cols: " << t.cols << "\n    Size: "
+            << num(t.tag_size) << " [m]\n    Spacing " << num(t.tag_size * t.tag_spacing) << " [m]\n";
+      } else {
+        out << "  Type: checkerboard\n  Rows\n    Count: " << t.rows << "\n    Distance: " << num(t.row_spacing)
+            << " [m]\n  Cols\n    Count: " << t.cols << "\n    Distance: " << num(t.col_spacing) << " [m]\n";
+      }
+    }
+    out << "\n";
+  }
+
+  out << "\n\nIMU configuration\n=================\n\n";
+  out << "IMU0:\n ----------------------------\n";
+  out << "  Model: " << (calibrated ? "calibrated" : "scale-misalignment") << "\n";
+  out << "  Update rate: " << num(noise.update_rate) << "\n";
+  const double sqrt_rate = std::sqrt(noise.update_rate);
+  out << "  Accelerometer:\n    Noise density: " << num(noise.accelerometer_noise_density)
+      << " \n    Noise density (discrete): " << num(noise.accelerometer_noise_density * sqrt_rate)
+      << " \n    Random walk: " << num(noise.accelerometer_random_walk) << "\n";
+  out << "  Gyroscope:\n    Noise density: " << num(noise.gyroscope_noise_density)
+      << "\n    Noise density (discrete): " << num(noise.gyroscope_noise_density * sqrt_rate)
+      << " \n    Random walk: " << num(noise.gyroscope_random_walk) << "\n";
+  out << "  T_ib (imu0 to imu0)\n" << text_matrix(Eigen::Matrix4d::Identity(), "    ");
+  out << "  time offset with respect to IMU0: 0.0 [s]\n";
+  if (!calibrated) {
+    out << "  Gyroscope: \n    M:\n" << text_matrix(kalibr.M_gyro, "      ");
+    out << "    A [(rad/s)/(m/s^2)]:\n" << text_matrix(kalibr.A, "      ");
+    out << "    C_gyro_i:\n" << text_matrix(kalibr.C_gyro_i, "      ");
+    out << "  Accelerometer: \n    M:\n" << text_matrix(kalibr.M_accel, "      ");
+  }
+
+  // What Kalibr's file lacks: vic's own terms (README "Kalibr outputs").
+  out << "\n\nvic\n===\n\n";
+  out << "backend: " << result.backend << ", IMU model: " << imu_model_name(result.imu_model) << ", "
+      << (result.converged ? "converged" : "NOT converged") << " after " << result.iterations << " iterations\n";
+  out << "reprojection RMS per axis [px]: " << num(result.reprojection_rms_px)
+      << ", normalized cost: " << num(result.normalized_cost) << ", corner noise used [px]: "
+      << num(result.pixel_sigma_px) << "\n";
+  out << "frames used: " << result.frames_used << ", frames dropped: " << result.frames_dropped
+      << ", outliers removed: " << result.outliers_removed << "\n";
+  for (size_t n = 0; n < result.cameras.size(); ++n) {
+    const CameraCalibration& c = result.cameras[n];
+    out << "\ncam" << n << " (" << c.name << ")\n";
+    out << "  T_cam_imu (IMU frame = the gyroscope triad's, conventions):\n" << text_matrix(c.T_cam_imu, "    ");
+    out << "  sigma_rotation_rad: " << text_vector(c.sigma_rotation_rad) << "\n";
+    out << "  sigma_translation_m (of p_imu_cam): " << text_vector(c.sigma_translation_m) << "\n";
+    out << "  sigma_timeshift_s: " << num(c.sigma_timeshift_s) << "\n";
+  }
+  out << "\nS_g:\n" << text_matrix(result.imu.S_g, "  ");
+  out << "T_g [(rad/s)/(m/s^2)]:\n" << text_matrix(result.imu.T_g, "  ");
+  out << "S_a:\n" << text_matrix(result.imu.S_a, "  ");
+  out << "gyro_bias [rad/s] (mean): " << text_vector(result.gyro_bias) << "\n";
+  out << "accel_bias [m/s^2] (mean): " << text_vector(result.accel_bias) << "\n";
+  return out.str();
+}
+
+void write_kalibr_outputs(const CalibrationResult& result, const Dataset& dataset, const std::string& dir) {
+  const std::string camchain = kalibr_camchain_imucam_yaml(result, dataset);
+  const std::string imu = kalibr_imu_yaml(result, dataset);
+  const std::string results = kalibr_results_text(result, dataset);
+  make_directories(dir);
+  write_file_atomic(dir + "/camchain-imucam.yaml", camchain);
+  write_file_atomic(dir + "/imu.yaml", imu);
+  write_file_atomic(dir + "/results-imucam.txt", results);
+}
+
+}  // namespace vic

@@ -1,0 +1,280 @@
+// Benchmark of the ekf-pem backend: prints the figures of its acceptance (issue 4).
+//
+//   bench_ekf_pem [speed] [euroc] [montecarlo [SEEDS]] [derivatives]   (no argument: all, 20 seeds)
+//
+//  speed        the full EuRoC imu_april cam0 dataset (calibrated, time shift): wall and CPU time of
+//               loading and of each stage, the number of EKF runs, one run's time.
+//  euroc        the estimate against EuRoC's published cam0 extrinsics (and basalt's), with the
+//               validation part's normalised innovations.
+//  montecarlo   Hol 2010's setup simulated (100 Hz IMU, 25 Hz camera, 1 s static then 11 s of rotation
+//               about all axes over a level AprilGrid), pinhole-radtan and a fisheye through the
+//               Scaramuzza model: RMS error against the truth, the eq. 31 sigmas against the
+//               empirical spread, and ekf-pem against batch-ml on the same data (combined sigmas).
+//  derivatives  D_theta eps by forward against central differences: time and agreement.
+//  verbose      the estimator's progress on stderr (speed, euroc).
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+#include "estimate/calibrate.hpp"
+#include "estimate/ekf_pem.hpp"
+#include "io/euroc.hpp"
+#include "math/so3.hpp"
+#include "sim/simulator.hpp"
+
+using namespace vic;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double wall_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+std::string data_dir() {
+  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
+  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
+}
+
+// The references of shared/data/README.md.
+Eigen::Matrix4d euroc_T_imu_cam() {
+  Eigen::Matrix4d T;
+  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0,
+      0, 1;
+  return T;
+}
+Eigen::Matrix3d basalt_R_imu_cam() {
+  return Eigen::Quaterniond(0.71231, -0.00724, 0.00754, 0.70178).normalized().toRotationMatrix();
+}
+const Eigen::Vector3d kBasaltP(-0.01677, -0.06894, 0.00514);
+
+Eigen::Vector3d p_imu_cam(const CalibrationResult& r) {
+  const Eigen::Matrix4d& T = r.cameras[0].T_cam_imu;
+  return -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+}
+Eigen::Matrix3d R_cam_imu(const CalibrationResult& r) { return r.cameras[0].T_cam_imu.topLeftCorner<3, 3>(); }
+
+void print_innovations(const char* label, const InnovationStatistics& s) {
+  std::printf("  %s: %d values over %d frames, mean %+.4f, variance %.4f, Ljung-Box Q(%d) = %.1f (95%% %.1f)\n", label,
+              s.count, s.frames, s.mean, s.variance, s.whiteness_lags, s.whiteness_q, s.whiteness_q_critical);
+}
+
+void print_histogram(const InnovationStatistics& s) {
+  std::printf("  histogram (bin centre: count / N(0,1) count):");
+  for (size_t b = 0; b < s.histogram_counts.size(); b += 2) {
+    const double c = 0.5 * (s.histogram_edges[b] + s.histogram_edges[b + 1]);
+    std::printf(" %+.2f:%d/%.0f", c, s.histogram_counts[b], s.histogram_expected[b]);
+  }
+  std::printf("\n");
+}
+
+int g_verbose = 0;  // "verbose" on the command line: the estimator's progress on stderr
+
+void speed_and_euroc(bool speed, bool euroc) {
+  Clock::time_point t = Clock::now();
+  double c = cpu_now();
+  Dataset d;
+  try {
+    d = load_dataset(data_dir());
+  } catch (const Error& e) {
+    std::printf("EuRoC data not available (%s): skipped\n", e.what());
+    return;
+  }
+  const double load_wall = wall_since(t), load_cpu = cpu_now() - c;
+  for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
+  if (model != VIC_IMU_CALIBRATED && !euroc) break;
+  CalibrationOptions o;
+  o.verbose = g_verbose;
+  o.imu_model = model;
+  t = Clock::now();
+  c = cpu_now();
+  const CalibrationResult r = calibrate(d, VIC_BACKEND_EKF_PEM, o);
+  const double wall = wall_since(t), cpu = cpu_now() - c;
+  if (speed && model == VIC_IMU_CALIBRATED) {
+    std::printf("speed: EuRoC imu_april cam0, %zu IMU samples, %zu frames, calibrated + time shift\n", d.imu.size(),
+                d.cameras[0].frames.size());
+    std::printf("  load %.3f s wall (%.3f CPU); calibrate %.3f s wall (%.3f s CPU), %d iterations\n", load_wall,
+                load_cpu, wall, cpu, r.iterations);
+    std::printf("  breakdown: init %.3f, EKF runs %.3f, J^T J %.3f, solve %.4f, covariance + validation %.3f s\n",
+                r.timing.initialisation_s, r.timing.integration_s, r.timing.linearisation_s, r.timing.solve_s,
+                r.timing.covariance_s);
+  }
+  if (euroc) {
+    const Eigen::Matrix4d T_ref = euroc_T_imu_cam();
+    const Eigen::Matrix3d R_ref_cam_imu = T_ref.topLeftCorner<3, 3>().transpose();
+    const Eigen::Vector3d p_ref = T_ref.topRightCorner<3, 1>();
+    const Eigen::Vector3d p = p_imu_cam(r);
+    const double rot_err = Log(R_ref_cam_imu.transpose() * R_cam_imu(r)).norm();
+    const double rot_err_basalt = Log(basalt_R_imu_cam() * R_cam_imu(r)).norm();
+    std::printf("euroc (%s, %.2f s wall, %.2f s CPU): ekf-pem %s, %d iterations, time shift %.5f +- %.5f s, corner noise %.3f px\n",
+                imu_model_name(model), wall, cpu, r.converged ? "converged" : "NOT converged", r.iterations,
+                r.cameras[0].timeshift_cam_imu,
+                r.cameras[0].sigma_timeshift_s, r.pixel_sigma_px);
+    std::printf("  p_imu_cam = (%.2f, %.2f, %.2f) mm, sigma (%.2f, %.2f, %.2f) mm\n", 1e3 * p.x(), 1e3 * p.y(),
+                1e3 * p.z(), 1e3 * r.cameras[0].sigma_translation_m.x(), 1e3 * r.cameras[0].sigma_translation_m.y(),
+                1e3 * r.cameras[0].sigma_translation_m.z());
+    std::printf("  vs EuRoC (Kalibr): |dp| = %.2f mm, rotation %.3f mrad; vs basalt: |dp| = %.2f mm, rotation %.3f mrad\n",
+                1e3 * (p - p_ref).norm(), 1e3 * rot_err, 1e3 * (p - kBasaltP).norm(), 1e3 * rot_err_basalt);
+    std::printf("  sigma rotation (%.3f, %.3f, %.3f) mrad; gyro bias (%.4f, %.4f, %.4f), accel bias (%.4f, %.4f, %.4f)\n",
+                1e3 * r.cameras[0].sigma_rotation_rad.x(), 1e3 * r.cameras[0].sigma_rotation_rad.y(),
+                1e3 * r.cameras[0].sigma_rotation_rad.z(), r.gyro_bias.x(), r.gyro_bias.y(), r.gyro_bias.z(),
+                r.accel_bias.x(), r.accel_bias.y(), r.accel_bias.z());
+    std::printf("  normalised cost (estimation part) %.4f, one-step prediction error RMS %.3f px\n", r.normalized_cost,
+                r.reprojection_rms_px);
+    print_innovations("validation, estimate", r.validation_innovations);
+    print_innovations("validation, initial guess", r.validation_innovations_initial);
+    print_histogram(r.validation_innovations);
+  }
+  }
+}
+
+// Hol 2010 Sec. 5's protocol, simulated.
+SimConfig hol_config(uint64_t seed, bool fisheye) {
+  SimConfig c;
+  c.seed = seed;
+  c.imu_rate_hz = 100.0;
+  c.camera_rate_hz = 25.0;
+  c.static_start_s = 1.0;
+  c.duration_s = 1.0 + 11.0 + 2 * kSimEdgeMarginS;
+  c.target_tilt_rad = M_PI / 2;  // level, face-up (Algorithm 1 step 1)
+  c.imu_noise.update_rate = 100.0;
+  if (fisheye) {
+    c.camera.camera_model = "scaramuzza";
+    c.camera.distortion_model = "polynomial";
+    c.camera.intrinsics = {1.0, 0.0, 1.0, 376.0, 240.0};
+    c.camera.distortion_coeffs = {250.0, 0.0, -1.6e-3};
+    c.trajectory.standoff_m = 0.6;
+  }
+  return c;
+}
+
+struct ExtrinsicError {
+  Eigen::Matrix<double, 6, 1> e;       // rotation d (R = R_true Exp(d)), p_imu_cam error
+  Eigen::Matrix<double, 6, 1> sigma;   // reported
+};
+ExtrinsicError extrinsic_error(const CalibrationResult& r, const CalibrationResult& truth) {
+  ExtrinsicError x;
+  x.e.head<3>() = Log(R_cam_imu(truth).transpose() * R_cam_imu(r));
+  x.e.tail<3>() = p_imu_cam(r) - p_imu_cam(truth);
+  x.sigma << r.cameras[0].sigma_rotation_rad, r.cameras[0].sigma_translation_m;
+  return x;
+}
+
+void montecarlo(int seeds, bool fisheye) {
+  std::printf("montecarlo: Hol 2010 setup, %s, %d seeds (calibrated IMU, no time shift, as Hol's model)\n",
+              fisheye ? "fisheye (Scaramuzza polynomial)" : "pinhole-radtan", seeds);
+  CalibrationOptions o;
+  o.estimate_timeshift = false;
+  std::vector<ExtrinsicError> errs;
+  double max_agree = 0.0, sum_wall = 0.0;
+  int agree_fail = 0, failures = 0;
+  Eigen::Matrix<double, 6, 1> sum_agree = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int s = 1; s <= seeds; ++s) {
+    const SimOutput sim = simulate(hol_config(static_cast<uint64_t>(s), fisheye));
+    try {
+      const Clock::time_point t = Clock::now();
+      const CalibrationResult r = calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, o);
+      sum_wall += wall_since(t);
+      const CalibrationResult b = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, o);
+      errs.push_back(extrinsic_error(r, sim.truth));
+      const ExtrinsicError eb = extrinsic_error(b, sim.truth);
+      // Backend agreement in combined sigmas.
+      for (int i = 0; i < 6; ++i) {
+        const double z = std::abs(errs.back().e(i) - eb.e(i)) /
+                         std::sqrt(errs.back().sigma(i) * errs.back().sigma(i) + eb.sigma(i) * eb.sigma(i));
+        max_agree = std::max(max_agree, z);
+        sum_agree(i) += z * z;
+        if (z > 2.0) ++agree_fail;
+      }
+    } catch (const Error& e) {
+      ++failures;
+      std::printf("  seed %d failed: %s\n", s, e.what());
+    }
+  }
+  const int n = static_cast<int>(errs.size());
+  if (n < 2) return;
+  Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), sq = mean, sig = mean;
+  for (const ExtrinsicError& x : errs) {
+    mean += x.e / n;
+    sq += x.e.cwiseProduct(x.e) / n;
+    sig += x.sigma.cwiseProduct(x.sigma) / n;
+  }
+  Eigen::Matrix<double, 6, 1> var = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const ExtrinsicError& x : errs) var += (x.e - mean).cwiseProduct(x.e - mean) / (n - 1);
+  const double rot_rms = std::sqrt(sq.head<3>().sum()), trans_rms = std::sqrt(sq.tail<3>().sum());
+  std::printf("  %d runs (%d failed), mean ekf-pem wall %.3f s\n", n, failures, sum_wall / n);
+  std::printf("  RMS error: rotation %.3f mrad, translation %.3f mm (|.| over the axes)\n", 1e3 * rot_rms, 1e3 * trans_rms);
+  std::printf("  per axis:       rot x    rot y    rot z    p x      p y      p z\n");
+  std::printf("  mean error    ");
+  for (int i = 0; i < 6; ++i) std::printf(" %+8.4f", 1e3 * mean(i));
+  std::printf("  (mrad, mm)\n  empirical std ");
+  for (int i = 0; i < 6; ++i) std::printf(" %8.4f", 1e3 * std::sqrt(var(i)));
+  std::printf("\n  rms eq.31 sig ");
+  for (int i = 0; i < 6; ++i) std::printf(" %8.4f", 1e3 * std::sqrt(sig(i)));
+  std::printf("\n  sigma / std   ");
+  for (int i = 0; i < 6; ++i) std::printf(" %8.3f", std::sqrt(sig(i) / var(i)));
+  std::printf("\n  ekf-pem vs batch-ml: max |difference| / combined sigma %.3f, %d of %d components above 2, rms ratio",
+              max_agree, agree_fail, 6 * n);
+  for (int i = 0; i < 6; ++i) std::printf(" %.3f", std::sqrt(sum_agree(i) / n));
+  std::printf("\n");
+}
+
+void derivatives() {
+  std::printf("derivatives: D_theta eps by forward vs central differences (Hol setup, pinhole, seed 1)\n");
+  const SimOutput sim = simulate(hol_config(1, false));
+  CalibrationOptions o;
+  for (EkfDerivatives m : {EkfDerivatives::kForwardDifference, EkfDerivatives::kCentralDifference}) {
+    EkfPemOptions eo;
+    eo.derivatives = m;
+    const Clock::time_point t = Clock::now();
+    const CalibrationResult r = calibrate_ekf_pem(sim.dataset, o, eo);
+    const double wall = wall_since(t);
+    const ExtrinsicError x = extrinsic_error(r, sim.truth);
+    std::printf("  %s: %.3f s (EKF runs %.3f s), %d iterations, rotation error %.4f mrad, translation error %.4f mm, "
+                "sigma rot x %.5f mrad, sigma p x %.5f mm\n",
+                m == EkfDerivatives::kForwardDifference ? "forward" : "central", wall, r.timing.integration_s,
+                r.iterations, 1e3 * x.e.head<3>().norm(), 1e3 * x.e.tail<3>().norm(), 1e3 * x.sigma(0),
+                1e3 * x.sigma(3));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool all = argc == 1 || (argc == 2 && std::string(argv[1]) == "verbose");
+  bool speed = all, euroc = all, mc = all, der = all;
+  int seeds = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "speed") speed = true;
+    if (a == "verbose") g_verbose = 1;
+    if (a == "euroc") euroc = true;
+    if (a == "derivatives") der = true;
+    if (a == "montecarlo") {
+      mc = true;
+      if (i + 1 < argc && std::atoi(argv[i + 1]) > 0) seeds = std::atoi(argv[++i]);
+    }
+  }
+  try {
+    if (speed || euroc) speed_and_euroc(speed, euroc);
+    if (mc) {
+      montecarlo(seeds, false);
+      montecarlo(seeds, true);
+    }
+    if (der) derivatives();
+  } catch (const Error& e) {
+    std::printf("error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,122 @@
+/* The diagnosis of vic.h ("Diagnosis"), exercised from C99: vic_diagnose on simulated data hiding
+ * a known time shift (the truth this program configures), every getter, and the error paths.
+ * Usage: vic_capi_diagnose_test TMP_DIR (unused scratch folder, kept for the common interface). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vic/vic.h"
+
+static int failures = 0;
+static int checks = 0;
+
+#define CHECK(cond)                                                          \
+  do {                                                                       \
+    ++checks;                                                                \
+    if (!(cond)) {                                                           \
+      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                            \
+    }                                                                        \
+  } while (0)
+
+#define CHECK_STATUS(call, expected)                                                           \
+  do {                                                                                         \
+    vic_status got_ = (call);                                                                  \
+    ++checks;                                                                                  \
+    if (got_ != (expected)) {                                                                  \
+      fprintf(stderr, "%s:%d: %s returned %s, expected %s (message: %s)\n", __FILE__, __LINE__, \
+              #call, vic_status_string(got_), vic_status_string(expected), vic_last_errmsg());  \
+      ++failures;                                                                              \
+    }                                                                                          \
+  } while (0)
+
+#define CHECK_OK(call) CHECK_STATUS(call, VIC_OK)
+
+#include "capi_test_util.h"
+
+#define HIDDEN_TIMESHIFT 0.004 /* s */
+
+static void test_arguments(void) {
+  vic_diagnosis* d = (vic_diagnosis*)1;
+  vic_dataset* empty = NULL;
+  CHECK_STATUS(vic_diagnose(NULL, NULL, 0.0, &d), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(d == NULL);
+  CHECK_OK(vic_dataset_create(&empty));
+  CHECK_STATUS(vic_diagnose(empty, NULL, 0.0, NULL), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK_STATUS(vic_diagnose(empty, "no-such-model", 0.0, &d), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(contains(vic_last_errmsg(), "no-such-model"));
+  CHECK_STATUS(vic_diagnose(empty, NULL, 1.5, &d), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK_STATUS(vic_diagnose(empty, NULL, 0.0, &d), VIC_ERROR_BAD_INPUT);
+  CHECK(d == NULL);
+  vic_dataset_destroy(empty);
+  /* NULL handles: getters return their neutral value. */
+  CHECK(vic_diagnosis_json(NULL) == NULL);
+  CHECK(vic_diagnosis_consistent(NULL) == -1);
+  CHECK(vic_diagnosis_cause(NULL) == NULL);
+  CHECK(vic_diagnosis_cause_count(NULL) == 0);
+  CHECK(vic_diagnosis_effect_count(NULL) == 0);
+  CHECK(vic_diagnosis_base_model(NULL) == NULL);
+  CHECK_STATUS(vic_diagnosis_gain(NULL, NULL, NULL, NULL, NULL), VIC_ERROR_INVALID_ARGUMENT);
+  vic_diagnosis_destroy(NULL);
+}
+
+static void test_hidden_timeshift(void) {
+  char config[128];
+  vic_dataset* dataset = NULL;
+  vic_diagnosis* d = NULL;
+  snprintf(config, sizeof config, "seed: 5\ntimeshift_cam_imu: %.6f\n", HIDDEN_TIMESHIFT);
+  CHECK_OK(vic_simulate(config, "config", NULL, &dataset, NULL));
+  if (dataset == NULL) return;
+  CHECK_OK(vic_diagnose(dataset, NULL, 0.0, &d));
+  if (d != NULL) {
+    size_t i, n, count = 0;
+    int found = 0;
+    double cost_base = 0.0, cost_ext = 0.0, rms_base = 0.0, rms_ext = 0.0;
+    const char* json = vic_diagnosis_json(d);
+    CHECK(strcmp(vic_diagnosis_base_model(d), "calibrated-no-timeshift") == 0);
+    CHECK(strcmp(vic_diagnosis_extended_model(d), "calibrated+timeshift") == 0);
+    CHECK(vic_diagnosis_consistent(d) == 0);
+    CHECK(vic_diagnosis_cause(d) != NULL && strcmp(vic_diagnosis_cause(d), "timeshift") == 0);
+    CHECK(vic_diagnosis_cause_count(d) == 1);
+    CHECK(vic_diagnosis_cause_at(d, 1) == NULL);
+    CHECK(json != NULL && contains(json, "\"cause\": \"timeshift\""));
+    n = vic_diagnosis_effect_count(d);
+    CHECK(n == 10); /* the vocabulary without bias_instability (not tested yet) */
+    for (i = 0; i < n; ++i) {
+      const char* name = NULL;
+      double statistic = 0.0, p = 0.0, p_adj = 0.0, estimate[16], sigma[16];
+      int dof = 0, significant = 0;
+      CHECK_OK(vic_diagnosis_effect(d, i, &name, &statistic, &dof, &p, &p_adj, &significant));
+      CHECK(name != NULL && dof > 0 && p >= 0.0 && p <= 1.0 && p_adj >= p);
+      if (name != NULL && strcmp(name, "timeshift") == 0) {
+        found = 1;
+        CHECK(i == 0 && significant == 1);
+        CHECK_OK(vic_diagnosis_effect_estimate(d, i, 16, estimate, sigma, &count));
+        CHECK(count == 1);
+        /* The one-step estimate from the base fit, within 10 % of the truth. */
+        CHECK(fabs(estimate[0] - HIDDEN_TIMESHIFT) < 0.1 * HIDDEN_TIMESHIFT);
+      }
+    }
+    CHECK(found);
+    CHECK_STATUS(vic_diagnosis_effect(d, n, NULL, NULL, NULL, NULL, NULL, NULL), VIC_ERROR_INVALID_ARGUMENT);
+    CHECK(contains(vic_diagnosis_errmsg(d), "index"));
+    CHECK_OK(vic_diagnosis_gain(d, &cost_base, &cost_ext, &rms_base, &rms_ext));
+    CHECK(cost_ext < cost_base && rms_ext < rms_base);
+    CHECK(fabs(cost_ext - 1.0) < 0.05);
+  }
+  vic_diagnosis_destroy(d);
+  vic_dataset_destroy(dataset);
+}
+
+int main(int argc, char** argv) {
+  if (argc != 2 || strlen(argv[1]) >= sizeof tmp_dir) {
+    fprintf(stderr, "usage: %s TMP_DIR\n", argv[0]);
+    return 2;
+  }
+  strcpy(tmp_dir, argv[1]);
+  test_arguments();
+  test_hidden_timeshift();
+  printf("%d checks, %d failed\n", checks, failures);
+  return failures == 0 ? 0 : 1;
+}
