@@ -26,6 +26,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(VIC_BUILD_TESTS "Build the test suite" ON)
+option(VIC_BUILD_BENCHMARKS "Build the benchmarks (tests/bench; the bench target runs them)" ON)
 option(VIC_BUILD_TOOLS "Build the vic command line" ON)
 option(VIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIC_BUILD_PYTHON "Build the Python module (bindings/python; pip install . sets it)" OFF)
@@ -48,7 +49,9 @@ if(VIC_SANITIZE)
   # -fno-sanitize=enum: the C ABI receives enum parameters from C callers as plain ints and
   # range-checks them (the C test passes out-of-range values on purpose); C++'s narrower enum
   # value range does not apply to values coming from C. Every other UBSan check stays on.
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize=enum -fno-omit-frame-pointer
+  # -g1 (line tables, no variable info): the sanitizers' reports keep file:line, and the build takes
+  # about half the time of -g (measured on batch_ml.cpp: 64 s against 121 s).
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-sanitize=enum -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -10,7 +10,11 @@ target_compile_definitions(vic_unit_tests PRIVATE
 gtest_discover_tests(vic_unit_tests DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "VIC_SHARED_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
 
-foreach(dir capi cli consumer bench python)
+set(_test_dirs capi cli consumer python)
+if(VIC_BUILD_BENCHMARKS)
+  list(APPEND _test_dirs bench)
+endif()
+foreach(dir ${_test_dirs})
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds vic and runs every test: a Release build (all tests), then a Debug build with
-# AddressSanitizer + UndefinedBehaviorSanitizer (unit, C API and CLI tests). Installs what is missing.
+# AddressSanitizer + UndefinedBehaviorSanitizer (unit, C API and CLI tests; no benchmarks). Installs what
+# is missing.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -17,7 +18,8 @@ cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 echo "== Debug build with AddressSanitizer and UndefinedBehaviorSanitizer" >&2
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVIC_SANITIZE=ON "${launcher[@]}" >/dev/null
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVIC_SANITIZE=ON -DVIC_BUILD_BENCHMARKS=OFF \
+  "${launcher[@]}" >/dev/null
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE no-sanitizer

@@ -367,6 +367,40 @@ VIC_EXPORT const char* vic_result_parameter_name(const vic_result* result, size_
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_parameter_covariance(const vic_result* result, double* cov,
                                                                     size_t capacity);
 
+/* Residual details (batch-ml run with VIC_OPT_KEEP_RESIDUAL_DETAILS = 1; README "Residual details"):
+ * the estimate's per-corner residuals and per-frame states. A result without them (the option off,
+ * another backend, a ground truth) gives VIC_ERROR_INVALID_ARGUMENT from each call below, with a
+ * message saying so. The arrays are caller-provided, of room for `capacity` records; any of them may
+ * be NULL to skip that field; a capacity below the count gives VIC_ERROR_INVALID_ARGUMENT and copies
+ * nothing. Read-only: these calls may run concurrently on one result (THREAD SAFETY).
+ *
+ * Corners: one record per corner in the solve (the dataset's corners of the frames used, less the
+ * outliers the camera-only check removed), frame by frame in time order: frame_index[] (0-based
+ * index into the frame states below), stamp_ns[] (the frame's camera stamp), point_id[], uv[][2]
+ * (measured, px) and residual[][2] = (projected - measured) / pixel sigma (dimensionless: divided by
+ * vic_result_pixel_sigma_px; N(0, 1) per axis for a correct model, before any robust loss). The
+ * per-axis RMS of residual times the pixel sigma is vic_result_residuals' reprojection RMS, up to the
+ * estimator's last step: a converged batch-ml takes a final step below one sigma without
+ * re-evaluating the RMS, which stays that of the point the step starts from (the details are at the
+ * estimate the result reports). */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_corner_residual_count(const vic_result* result, size_t* count);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_corner_residuals(const vic_result* result, size_t capacity,
+                                                                int32_t* frame_index, int64_t* stamp_ns,
+                                                                int32_t* point_id, double* uv,
+                                                                double* residual);
+/* Frames: one state per frame in the solve, in time order: stamp_ns[] (the frame's camera stamp; the
+ * state is at stamp + timeshift_cam_imu on the IMU clock), R_W_B[][9] (row-major), p_W_B[][3] (m),
+ * v_W_B[][3] (m/s), gyro_bias[][3] (rad/s) and accel_bias[][3] (m/s^2). W is the gravity-aligned
+ * world frame with its origin at the target's (conventions): the target frame T is W rotated by
+ * R_W_T, so p_T_B = R_W_T^T p_W_B. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_frame_state_count(const vic_result* result, size_t* count);
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_frame_states(const vic_result* result, size_t capacity,
+                                                            int64_t* stamp_ns, double* R_W_B, double* p_W_B,
+                                                            double* v_W_B, double* gyro_bias,
+                                                            double* accel_bias);
+/* The target's orientation in W, R_W_T: 9 doubles row-major. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_R_W_T(const vic_result* result, double R_W_T[9]);
+
 /* Quality gates (`vic calibrate --gate NAME=VALUE`). Gate names, with the figure each compares:
  *   max_sigma_translation_m    largest 1-sigma of p_imu_cam over axes and cameras (m) <= VALUE
  *   max_sigma_rotation_rad     largest 1-sigma of the rotation over axes and cameras (rad) <= VALUE
@@ -433,9 +467,12 @@ typedef enum vic_option {
                                        and accelerometer noise_density); default 1 */
   VIC_OPT_BIAS_WALK_SCALE = 10,     /* [double] factor > 0 on imu.yaml's random-walk densities;
                                        default 1 */
-  VIC_OPT_INITIAL_LINE_DELAY = 11   /* [double] initial (or, when line_delay is not estimated, fixed)
+  VIC_OPT_INITIAL_LINE_DELAY = 11,  /* [double] initial (or, when line_delay is not estimated, fixed)
                                        rolling-shutter line delay (s/row), finite; default 0 (global
                                        shutter) */
+  VIC_OPT_KEEP_RESIDUAL_DETAILS = 12 /* [int] 0 or 1: keep every corner's residual and every frame's
+                                       state at the estimate (batch-ml; vic_result_corner_residuals,
+                                       vic_result_frame_states); default 0 */
 } vic_option;
 
 /* Robust loss on a corner's normalised residual r = |e| / sigma_px with threshold k

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -307,6 +308,23 @@ struct ParameterCovariance {
   std::vector<double> covariance;
 };
 
+// The per-corner residuals (vic.h "Residual details"), one entry per corner in each vector; uv and
+// residual hold 2 doubles per corner, residual in pixel sigmas.
+struct CornerResiduals {
+  std::vector<int32_t> frame_index;
+  std::vector<int64_t> stamp_ns;
+  std::vector<int32_t> point_id;
+  std::vector<double> uv;
+  std::vector<double> residual;
+};
+
+// The per-frame states (vic.h "Residual details"): R_W_B 9 doubles (row-major) per frame, the
+// others 3 per frame.
+struct FrameStates {
+  std::vector<int64_t> stamp_ns;
+  std::vector<double> R_W_B, p_W_B, v_W_B, gyro_bias, accel_bias;
+};
+
 // The outcome of one quality gate.
 struct GateOutcome {
   bool passed = false;
@@ -431,6 +449,37 @@ class ResultHandle {
     return p;
   }
 
+  // Residual details (calibrated with CalibratorHandle::set_keep_residual_details(true)).
+  CornerResiduals corner_residuals() const {
+    size_t n = 0;
+    check(vic_result_corner_residual_count(get(), &n));
+    CornerResiduals c;
+    c.frame_index.resize(n);
+    c.stamp_ns.resize(n);
+    c.point_id.resize(n);
+    c.uv.resize(2 * n);
+    c.residual.resize(2 * n);
+    check(vic_result_corner_residuals(get(), n, c.frame_index.data(), c.stamp_ns.data(), c.point_id.data(),
+                                      c.uv.data(), c.residual.data()));
+    return c;
+  }
+  FrameStates frame_states() const {
+    size_t n = 0;
+    check(vic_result_frame_state_count(get(), &n));
+    FrameStates f;
+    f.stamp_ns.resize(n);
+    f.R_W_B.resize(9 * n);
+    for (std::vector<double>* v : {&f.p_W_B, &f.v_W_B, &f.gyro_bias, &f.accel_bias}) v->resize(3 * n);
+    check(vic_result_frame_states(get(), n, f.stamp_ns.data(), f.R_W_B.data(), f.p_W_B.data(), f.v_W_B.data(),
+                                  f.gyro_bias.data(), f.accel_bias.data()));
+    return f;
+  }
+  Matrix3 R_W_T() const {
+    Matrix3 R{};
+    check(vic_result_R_W_T(get(), R.data()));
+    return R;
+  }
+
   // Checks a quality gate (recorded in the result's JSON "gates").
   GateOutcome check_gate(const std::string& name, double limit) {
     GateOutcome outcome;
@@ -530,6 +579,8 @@ class CalibratorHandle {
   void set_imu_noise_scale(double scale) { set_double(VIC_OPT_IMU_NOISE_SCALE, scale); }
   void set_bias_walk_scale(double scale) { set_double(VIC_OPT_BIAS_WALK_SCALE, scale); }
   void set_initial_line_delay(double line_delay) { set_double(VIC_OPT_INITIAL_LINE_DELAY, line_delay); }
+  // Keeps the per-corner residuals and per-frame states (ResultHandle::corner_residuals()).
+  void set_keep_residual_details(bool keep) { set_int(VIC_OPT_KEEP_RESIDUAL_DETAILS, keep ? 1 : 0); }
 
   // Parameter groups by name (parameter_group_names()).
   void fix_group(const std::string& name) { check(vic_calibrator_fix_group(get(), name.c_str())); }

@@ -130,6 +130,10 @@ vic_status vic_calibrator_set_int(vic_calibrator* calibrator, vic_option option,
         require_range(fn, "VIC_OPT_ROBUST_LOSS", value, VIC_ROBUST_LOSS_NONE, VIC_ROBUST_LOSS_CAUCHY);
         options.robust_loss = robust_loss_of(static_cast<vic_robust_loss>(value));
         return;
+      case VIC_OPT_KEEP_RESIDUAL_DETAILS:
+        require_range(fn, "VIC_OPT_KEEP_RESIDUAL_DETAILS", value, 0, 1);
+        options.keep_residual_details = value != 0;
+        return;
       case VIC_OPT_PIXEL_SIGMA_PX:
       case VIC_OPT_GRAVITY:
       case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:
@@ -182,6 +186,7 @@ vic_status vic_calibrator_set_double(vic_calibrator* calibrator, vic_option opti
       case VIC_OPT_MAX_ITERATIONS:
       case VIC_OPT_VERBOSE:
       case VIC_OPT_ROBUST_LOSS:
+      case VIC_OPT_KEEP_RESIDUAL_DETAILS:
         throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
                                        " is an integer option (vic_calibrator_set_int)");
     }
@@ -206,6 +211,7 @@ vic_status vic_calibrator_get_double(const vic_calibrator* calibrator, vic_optio
       case VIC_OPT_MAX_ITERATIONS:
       case VIC_OPT_VERBOSE:
       case VIC_OPT_ROBUST_LOSS:
+      case VIC_OPT_KEEP_RESIDUAL_DETAILS:
         throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
                                        " is an integer option (vic_calibrator_get_int)");
     }
@@ -303,6 +309,7 @@ vic_status vic_calibrator_get_int(const vic_calibrator* calibrator, vic_option o
       case VIC_OPT_MAX_ITERATIONS: *value = options.max_iterations; return;
       case VIC_OPT_VERBOSE: *value = options.verbose; return;
       case VIC_OPT_ROBUST_LOSS: *value = robust_loss_enum(options.robust_loss); return;
+      case VIC_OPT_KEEP_RESIDUAL_DETAILS: *value = options.keep_residual_details ? 1 : 0; return;
       case VIC_OPT_PIXEL_SIGMA_PX:
       case VIC_OPT_GRAVITY:
       case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:

@@ -1,5 +1,6 @@
 // vic_result: reading a calibration (or a simulator's ground truth) field by field (vic.h "Result").
 #include <string>
+#include <vector>
 
 #include "capi/handles.hpp"
 
@@ -27,6 +28,24 @@ template <class Matrix>
 void copy_row_major(const Matrix& matrix, double* out) {
   for (int r = 0; r < matrix.rows(); ++r) {
     for (int c = 0; c < matrix.cols(); ++c) out[r * matrix.cols() + c] = matrix(r, c);
+  }
+}
+
+// The result's residual details (vic.h "Residual details"); a result without them is an invalid
+// argument of the details' getters.
+const vic::ResidualDetails& details_of(const char* function, const vic_result* result) {
+  const vic::CalibrationResult& r = result_of(function, result);
+  if (!r.details) {
+    throw_invalid_argument(function, "the result has no residual details (backend " + r.backend +
+                                         "): calibrate with VIC_OPT_KEEP_RESIDUAL_DETAILS = 1 (batch-ml)");
+  }
+  return *r.details;
+}
+
+void require_capacity(const char* function, size_t capacity, size_t count, const char* what) {
+  if (capacity < count) {
+    throw_invalid_argument(function, "capacity " + std::to_string(capacity) + " is below the " +
+                                         std::to_string(count) + " " + what);
   }
 }
 
@@ -252,6 +271,66 @@ vic_status vic_result_parameter_covariance(const vic_result* result, double* cov
         cov[i * n + j] = r.parameter_covariance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
       }
     }
+  });
+}
+
+vic_status vic_result_corner_residual_count(const vic_result* result, size_t* count) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    require_non_null(fn, count, "count");
+    *count = details_of(fn, result).corners.size();
+  });
+}
+
+vic_status vic_result_corner_residuals(const vic_result* result, size_t capacity, int32_t* frame_index,
+                                       int64_t* stamp_ns, int32_t* point_id, double* uv, double* residual) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const std::vector<vic::CornerResidual>& corners = details_of(fn, result).corners;
+    require_capacity(fn, capacity, corners.size(), "corner residuals");
+    for (size_t i = 0; i < corners.size(); ++i) {
+      const vic::CornerResidual& c = corners[i];
+      if (frame_index != nullptr) frame_index[i] = c.frame;
+      if (stamp_ns != nullptr) stamp_ns[i] = c.t_ns;
+      if (point_id != nullptr) point_id[i] = c.point_id;
+      if (uv != nullptr) {
+        uv[2 * i] = c.u;
+        uv[2 * i + 1] = c.v;
+      }
+      if (residual != nullptr) {
+        residual[2 * i] = c.du;
+        residual[2 * i + 1] = c.dv;
+      }
+    }
+  });
+}
+
+vic_status vic_result_frame_state_count(const vic_result* result, size_t* count) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    require_non_null(fn, count, "count");
+    *count = details_of(fn, result).frames.size();
+  });
+}
+
+vic_status vic_result_frame_states(const vic_result* result, size_t capacity, int64_t* stamp_ns, double* R_W_B,
+                                   double* p_W_B, double* v_W_B, double* gyro_bias, double* accel_bias) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const std::vector<vic::FrameStateEstimate>& frames = details_of(fn, result).frames;
+    require_capacity(fn, capacity, frames.size(), "frame states");
+    for (size_t k = 0; k < frames.size(); ++k) {
+      const vic::FrameStateEstimate& f = frames[k];
+      if (stamp_ns != nullptr) stamp_ns[k] = f.t_ns;
+      if (R_W_B != nullptr) copy_row_major(f.R_W_B, R_W_B + 9 * k);
+      if (p_W_B != nullptr) copy_row_major(f.p_W_B, p_W_B + 3 * k);
+      if (v_W_B != nullptr) copy_row_major(f.v_W_B, v_W_B + 3 * k);
+      if (gyro_bias != nullptr) copy_row_major(f.b_g, gyro_bias + 3 * k);
+      if (accel_bias != nullptr) copy_row_major(f.b_a, accel_bias + 3 * k);
+    }
+  });
+}
+
+vic_status vic_result_R_W_T(const vic_result* result, double R_W_T[9]) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    require_non_null(fn, R_W_T, "R_W_T");
+    copy_row_major(details_of(fn, result).R_W_T, R_W_T);
   });
 }
 

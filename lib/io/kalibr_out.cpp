@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -93,6 +94,20 @@ std::string text_vector(const Eigen::VectorXd& v) {
 }
 
 std::string num(double value) { return format_double(value); }
+
+// Kalibr's "mean M, median D, std: S" of a set of error norms (numpy's mean, median of the middle
+// two for an even count, and population standard deviation).
+std::string norm_statistics(std::vector<double> norms) {
+  const size_t n = norms.size();
+  double mean = 0.0;
+  for (double x : norms) mean += x;
+  mean /= static_cast<double>(n);
+  double sum_sq = 0.0;
+  for (double x : norms) sum_sq += (x - mean) * (x - mean);
+  std::sort(norms.begin(), norms.end());
+  const double median = n % 2 == 1 ? norms[n / 2] : 0.5 * (norms[n / 2 - 1] + norms[n / 2]);
+  return "mean " + num(mean) + ", median " + num(median) + ", std: " + num(std::sqrt(sum_sq / static_cast<double>(n)));
+}
 
 Eigen::Matrix3d matrix3(const YamlFile& file, const YamlValue& value) {
   const std::vector<YamlValue> rows = file.elements(value);
@@ -249,21 +264,33 @@ std::string kalibr_results_text(const CalibrationResult& result, const Dataset& 
   const ImuNoise& noise = dataset.imu_noise;
   const bool calibrated = is_calibrated(result.imu);
   std::ostringstream out;
-  // Per corner, Kalibr reports |e| (px) and sqrt(e^T R^-1 e); per inertial residual, |e|. vic keeps
-  // per-axis RMS figures, so these lines give the RMS of the same norms: sqrt(2) x the per-axis
-  // reprojection RMS, sqrt(2 x the visual cost per row), sqrt(3) x the per-axis inertial RMS. vic's
-  // inertial residuals are the mean rate and specific-force errors over each frame interval.
+  // Per corner, Kalibr reports the mean, median and std of |e| (px) and of sqrt(e^T R^-1 e) =
+  // |e| / sigma_px; per inertial residual, of |e|. With the residual details (one camera) the corner
+  // lines are Kalibr's; without them vic has per-axis RMS figures only, so the lines give the RMS of
+  // the same norms: sqrt(2) x the per-axis reprojection RMS, sqrt(2 x the visual cost per row), and
+  // for the inertial lines always sqrt(3) x the per-axis RMS (vic's inertial residuals are the mean
+  // rate and specific-force errors over each frame interval).
+  std::vector<double> normalized_norms, px_norms;
+  if (result.details && result.cameras.size() == 1 && !result.details->corners.empty()) {
+    for (const CornerResidual& c : result.details->corners) {
+      normalized_norms.push_back(std::hypot(c.du, c.dv));
+      px_norms.push_back(normalized_norms.back() * result.pixel_sigma_px);
+    }
+  }
   out << "Calibration results\n===================\n";
   out << "Normalized Residuals\n----------------------------\n";
   for (size_t n = 0; n < result.cameras.size(); ++n) {
-    out << "Reprojection error (cam" << n << "):     rms " << num(std::sqrt(2.0 * result.visual_normalized_cost))
+    out << "Reprojection error (cam" << n << "):     "
+        << (normalized_norms.empty() ? "rms " + num(std::sqrt(2.0 * result.visual_normalized_cost))
+                                     : norm_statistics(normalized_norms))
         << "\n";
   }
   out << "Inertial error (imu0):          normalized cost per residual row "
       << num(result.imu_residuals.normalized_cost) << "\n\n";
   out << "Residuals\n----------------------------\n";
   for (size_t n = 0; n < result.cameras.size(); ++n) {
-    out << "Reprojection error (cam" << n << ") [px]:     rms " << num(std::sqrt(2.0) * result.reprojection_rms_px)
+    out << "Reprojection error (cam" << n << ") [px]:     "
+        << (px_norms.empty() ? "rms " + num(std::sqrt(2.0) * result.reprojection_rms_px) : norm_statistics(px_norms))
         << "\n";
   }
   out << "Gyroscope error (imu0) [rad/s]:     rms " << num(std::sqrt(3.0) * result.imu_residuals.gyro_rms_rad_s)

@@ -321,6 +321,8 @@ void bench_montecarlo(int seeds) {
   double max_iterations = 0, sum_cost = 0.0, sum_runtime = 0.0;
   int failures = 0;
   for (int s = 0; s < seeds; ++s) {
+    std::fprintf(stderr, "\rmontecarlo: seed %d/%d", s + 1, seeds);  // progress (stdout keeps the figures)
+    if (s + 1 == seeds) std::fputc('\n', stderr);
     const SimOutput sim = simulate(mpu9150_config(1000 + s, 20.0));
     CalibrationOptions o;
     o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;

@@ -180,6 +180,8 @@ void montecarlo(int seeds, bool fisheye) {
   int agree_fail = 0, failures = 0;
   Eigen::Matrix<double, 6, 1> sum_agree = Eigen::Matrix<double, 6, 1>::Zero();
   for (int s = 1; s <= seeds; ++s) {
+    std::fprintf(stderr, "\rmontecarlo: seed %d/%d", s, seeds);  // progress (stdout keeps the figures)
+    if (s == seeds) std::fputc('\n', stderr);
     const SimOutput sim = simulate(hol_config(static_cast<uint64_t>(s), fisheye));
     try {
       const Clock::time_point t = Clock::now();

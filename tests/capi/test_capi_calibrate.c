@@ -251,6 +251,205 @@ static void test_run_with_settings(const vic_dataset* dataset, double true_times
   vic_calibrator_destroy(calibrator);
 }
 
+/* The per-axis RMS (2 rows per corner) of a result's normalised corner residuals; -1 on failure. */
+static double details_rms_sigmas(const vic_result* result) {
+  size_t n = 0, i;
+  double *residual, sum_sq = 0.0;
+  if (vic_result_corner_residual_count(result, &n) != VIC_OK || n == 0) return -1.0;
+  residual = (double*)malloc(2 * n * sizeof(double));
+  if (residual == NULL) return -1.0;
+  if (vic_result_corner_residuals(result, n, NULL, NULL, NULL, NULL, residual) != VIC_OK) {
+    free(residual);
+    return -1.0;
+  }
+  for (i = 0; i < 2 * n; ++i) sum_sq += residual[i] * residual[i];
+  free(residual);
+  return sqrt(sum_sq / (2.0 * (double)n));
+}
+
+/* Stopped by VIC_OPT_MAX_ITERATIONS, the estimate is the last point linearised: the details' RMS
+ * times the pixel sigma is the reprojection RMS to rounding. */
+static void test_residual_details_rms_exact(const vic_dataset* dataset) {
+  vic_calibrator* calibrator = NULL;
+  vic_result* result = NULL;
+  double rms_px = 0.0, rms_sigmas;
+  CHECK_OK(vic_calibrator_create(VIC_BACKEND_BATCH_ML, &calibrator));
+  if (calibrator == NULL) return;
+  CHECK_OK(vic_calibrator_set_int(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, 1));
+  CHECK_OK(vic_calibrator_set_int(calibrator, VIC_OPT_MAX_ITERATIONS, 2));
+  if (vic_calibrator_run(calibrator, dataset, &result) == VIC_OK) {
+    CHECK_OK(vic_result_residuals(result, &rms_px, NULL));
+    rms_sigmas = details_rms_sigmas(result);
+    CHECK(rms_sigmas > 0.0);
+    CHECK(fabs(rms_sigmas * vic_result_pixel_sigma_px(result) - rms_px) <= 1e-9 * rms_px);
+    printf("residual details after 2 iterations: RMS %.12g px, from the residuals %.12g px\n", rms_px,
+           rms_sigmas * vic_result_pixel_sigma_px(result));
+  } else {
+    fprintf(stderr, "vic_calibrator_run: %s\n", vic_calibrator_errmsg(calibrator));
+    CHECK(0);
+  }
+  vic_result_destroy(result);
+  vic_calibrator_destroy(calibrator);
+}
+
+/* Residual details (VIC_OPT_KEEP_RESIDUAL_DETAILS): the option's range and type; with it on, one
+ * record per corner of the frames in the solve less the outliers removed, each corner's measured uv
+ * the dataset's, the per-axis RMS of the normalised residuals times the pixel sigma the reprojection
+ * RMS (the converged estimator takes its last step, below one sigma, without re-evaluating the RMS:
+ * 1e-5 relative here, exact in test_residual_details_rms_exact), and one state per frame in the solve
+ * with the dataset's stamps. */
+static void test_residual_details(const vic_dataset* dataset) {
+  vic_calibrator* calibrator = NULL;
+  vic_result* result = NULL;
+  int64_t keep = -1;
+  size_t n_corners = 0, n_frames = 0, i, k, f, expected_corners = 0, frame_points = 0;
+  int32_t *frame_index, *point_id, *ids;
+  int64_t *corner_stamp, *frame_stamp;
+  double *uv, *residual, *R_W_B, *p_W_B, *v_W_B, *b_g, *b_a, *frame_uv;
+  double rms_px = 0.0, sum_sq = 0.0, R_W_T[9];
+  int uv_match = 1, stamps_match = 1, in_order = 1;
+
+  CHECK_OK(vic_calibrator_create(VIC_BACKEND_BATCH_ML, &calibrator));
+  if (calibrator == NULL) return;
+  CHECK_OK(vic_calibrator_get_int(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, &keep));
+  CHECK(keep == 0);
+  CHECK_STATUS(vic_calibrator_set_int(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, 2), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK_STATUS(vic_calibrator_set_double(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, 1.0), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK_OK(vic_calibrator_set_int(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, 1));
+  CHECK_OK(vic_calibrator_get_int(calibrator, VIC_OPT_KEEP_RESIDUAL_DETAILS, &keep));
+  CHECK(keep == 1);
+  if (vic_calibrator_run(calibrator, dataset, &result) != VIC_OK) {
+    fprintf(stderr, "vic_calibrator_run: %s\n", vic_calibrator_errmsg(calibrator));
+    CHECK(0);
+    vic_calibrator_destroy(calibrator);
+    return;
+  }
+  CHECK_OK(vic_result_corner_residual_count(result, &n_corners));
+  CHECK_OK(vic_result_frame_state_count(result, &n_frames));
+  CHECK(n_frames == (size_t)vic_result_frames_used(result));
+  CHECK_OK(vic_result_residuals(result, &rms_px, NULL));
+
+  frame_index = (int32_t*)malloc(n_corners * sizeof(int32_t));
+  point_id = (int32_t*)malloc(n_corners * sizeof(int32_t));
+  corner_stamp = (int64_t*)malloc(n_corners * sizeof(int64_t));
+  uv = (double*)malloc(2 * n_corners * sizeof(double));
+  residual = (double*)malloc(2 * n_corners * sizeof(double));
+  frame_stamp = (int64_t*)malloc(n_frames * sizeof(int64_t));
+  R_W_B = (double*)malloc(9 * n_frames * sizeof(double));
+  p_W_B = (double*)malloc(3 * n_frames * sizeof(double));
+  v_W_B = (double*)malloc(3 * n_frames * sizeof(double));
+  b_g = (double*)malloc(3 * n_frames * sizeof(double));
+  b_a = (double*)malloc(3 * n_frames * sizeof(double));
+  if (frame_index && point_id && corner_stamp && uv && residual && frame_stamp && R_W_B && p_W_B && v_W_B && b_g &&
+      b_a && n_corners > 0 && n_frames > 0) {
+    CHECK_STATUS(vic_result_corner_residuals(result, n_corners - 1, frame_index, NULL, NULL, NULL, NULL),
+                 VIC_ERROR_INVALID_ARGUMENT);
+    CHECK(contains(vic_result_errmsg(result), "capacity"));
+    CHECK_OK(vic_result_corner_residuals(result, n_corners, NULL, NULL, NULL, NULL, NULL));
+    CHECK_OK(vic_result_corner_residuals(result, n_corners, frame_index, corner_stamp, point_id, uv, residual));
+    CHECK_STATUS(vic_result_frame_states(result, n_frames - 1, frame_stamp, NULL, NULL, NULL, NULL, NULL),
+                 VIC_ERROR_INVALID_ARGUMENT);
+    CHECK_OK(vic_result_frame_states(result, n_frames, frame_stamp, R_W_B, p_W_B, v_W_B, b_g, b_a));
+    CHECK_OK(vic_result_R_W_T(result, R_W_T));
+    CHECK(fabs(R_W_T[0] * R_W_T[0] + R_W_T[3] * R_W_T[3] + R_W_T[6] * R_W_T[6] - 1.0) < 1e-12);
+    CHECK(fabs(R_W_B[0] * R_W_B[0] + R_W_B[1] * R_W_B[1] + R_W_B[2] * R_W_B[2] - 1.0) < 1e-12);
+
+    /* The states' stamps are the dataset's frame stamps (of the frames in the solve, in order); the
+     * corners expected are those frames' points less the outliers. */
+    for (f = 0, k = 0; f < vic_dataset_frame_count(dataset, 0) && k < n_frames; ++f) {
+      int64_t t_ns = 0;
+      size_t n_points = 0;
+      CHECK_OK(vic_dataset_get_frame(dataset, 0, f, &t_ns, &n_points));
+      if (t_ns == frame_stamp[k]) {
+        expected_corners += n_points;
+        ++k;
+      }
+    }
+    CHECK(k == n_frames);
+    CHECK(expected_corners - (size_t)vic_result_outliers_removed(result) == n_corners);
+
+    /* Every corner: its stamp its frame's, frames in order, its uv the dataset's for its point id. */
+    for (i = 0, f = 0; i < n_corners; ++i) {
+      int64_t t_ns = 0;
+      size_t j;
+      int found = 0;
+      if (frame_index[i] < 0 || (size_t)frame_index[i] >= n_frames) {
+        stamps_match = 0;
+        continue;
+      }
+      if (corner_stamp[i] != frame_stamp[frame_index[i]]) stamps_match = 0;
+      if (i > 0 && frame_index[i] < frame_index[i - 1]) in_order = 0;
+      sum_sq += residual[2 * i] * residual[2 * i] + residual[2 * i + 1] * residual[2 * i + 1];
+      while (f < vic_dataset_frame_count(dataset, 0)) {
+        CHECK_OK(vic_dataset_get_frame(dataset, 0, f, &t_ns, &frame_points));
+        if (t_ns == corner_stamp[i]) break;
+        ++f;
+      }
+      ids = (int32_t*)malloc((frame_points + 1) * sizeof(int32_t));
+      frame_uv = (double*)malloc(2 * (frame_points + 1) * sizeof(double));
+      if (ids != NULL && frame_uv != NULL && f < vic_dataset_frame_count(dataset, 0)) {
+        CHECK_OK(vic_dataset_get_frame_points(dataset, 0, f, ids, frame_uv, NULL));
+        for (j = 0; j < frame_points; ++j) {
+          if (ids[j] == point_id[i]) {
+            found = frame_uv[2 * j] == uv[2 * i] && frame_uv[2 * j + 1] == uv[2 * i + 1];
+            break;
+          }
+        }
+      }
+      if (!found) uv_match = 0;
+      free(ids);
+      free(frame_uv);
+    }
+    CHECK(stamps_match);
+    CHECK(in_order);
+    CHECK(uv_match);
+    /* Per-axis RMS (2 rows per corner) times the pixel sigma: the reprojection RMS. */
+    CHECK(fabs(sqrt(sum_sq / (2.0 * (double)n_corners)) * vic_result_pixel_sigma_px(result) - rms_px) <=
+          1e-5 * rms_px);
+    CHECK(fabs(details_rms_sigmas(result) - sqrt(sum_sq / (2.0 * (double)n_corners))) <= 1e-12);
+    printf("residual details: %zu corners (%d outliers removed), %zu frame states, RMS %.12g px, from the "
+           "residuals %.12g sigma x %.12g px\n",
+           n_corners, vic_result_outliers_removed(result), n_frames, rms_px, sqrt(sum_sq / (2.0 * (double)n_corners)),
+           vic_result_pixel_sigma_px(result));
+  } else {
+    CHECK(0);
+  }
+  free(frame_index);
+  free(point_id);
+  free(corner_stamp);
+  free(uv);
+  free(residual);
+  free(frame_stamp);
+  free(R_W_B);
+  free(p_W_B);
+  free(v_W_B);
+  free(b_g);
+  free(b_a);
+  vic_result_destroy(result);
+  vic_calibrator_destroy(calibrator);
+}
+
+/* A result calibrated without VIC_OPT_KEEP_RESIDUAL_DETAILS (or a ground truth) has no details:
+ * every details getter fails with a message naming the option and leaves its outputs alone. */
+static void test_no_residual_details(const vic_result* result) {
+  size_t n = 12345;
+  int32_t frame_index[1] = {-7};
+  int64_t stamp[1] = {-7};
+  double R_W_T[9] = {-7};
+  CHECK_STATUS(vic_result_corner_residual_count(result, &n), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(n == 12345);
+  CHECK(contains(vic_result_errmsg(result), "VIC_OPT_KEEP_RESIDUAL_DETAILS"));
+  CHECK(contains(vic_last_errmsg(), "no residual details"));
+  CHECK_STATUS(vic_result_corner_residuals(result, 1, frame_index, NULL, NULL, NULL, NULL), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(frame_index[0] == -7);
+  CHECK_STATUS(vic_result_frame_state_count(result, &n), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK_STATUS(vic_result_frame_states(result, 1, stamp, NULL, NULL, NULL, NULL, NULL), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(stamp[0] == -7);
+  CHECK_STATUS(vic_result_R_W_T(result, R_W_T), VIC_ERROR_INVALID_ARGUMENT);
+  CHECK(R_W_T[0] == -7);
+  CHECK_STATUS(vic_result_corner_residual_count(NULL, &n), VIC_ERROR_INVALID_ARGUMENT);
+}
+
 static void test_gates_and_kalibr(const vic_dataset* dataset, vic_result* result) {
   int passed = -1;
   double actual = -1.0, sigma_rot[3], sigma_trans[3], sigma_shift = 0.0, rms = 0.0, timeshift = 0.0, largest;
@@ -457,8 +656,12 @@ int main(int argc, char** argv) {
     CHECK(true_timeshift == 0.004);
     test_truth_has_no_diagnostics(truth);
     test_run_with_settings(dataset, true_timeshift);
+    test_residual_details(dataset);
+    test_residual_details_rms_exact(dataset);
+    test_no_residual_details(truth);
     CHECK_OK(vic_calibrator_create(VIC_BACKEND_BATCH_ML, &calibrator));
     if (calibrator != NULL && vic_calibrator_run(calibrator, dataset, &result) == VIC_OK) {
+      test_no_residual_details(result);
       test_gates_and_kalibr(dataset, result);
     } else {
       CHECK(0);

@@ -2,6 +2,7 @@
 (Kalibr's files, read back here with PyYAML as Kalibr reads them), and the JSON keys added to the
 conventions' result object (residual statistics, observability, gates)."""
 import json
+import re
 
 import numpy as np
 import pytest
@@ -125,6 +126,17 @@ def test_kalibr_out_scale_misalignment_maps_back_to_the_json(dataset, tmp_path):
     proc = run_vic("calibrate", dataset, "--imu-model", "scale-misalignment", "--json", "--kalibr-out",
                    tmp_path / "k", check_code=0)
     result = json.loads(proc.stdout)
+    # results-imucam.txt: Kalibr's mean, median and std of the corners' error norms (px and
+    # normalised); the mean norm is at most sqrt(2) x the per-axis RMS (Jensen), and the normalised
+    # mean is the px mean over the pixel sigma.
+    text = (tmp_path / "k" / "results-imucam.txt").read_text()
+    stats = [tuple(map(float, m)) for m in
+             re.findall(r"Reprojection error \(cam0\)(?: \[px\])?:     mean (\S+), median (\S+), std: (\S+)\n", text)]
+    assert len(stats) == 2, text
+    (normalized_mean, _, _), (px_mean, px_median, px_std) = stats
+    r = result["residuals"]
+    assert 0 < px_mean <= np.sqrt(2) * r["reprojection_rms_px"] and px_median > 0 and px_std > 0
+    assert abs(normalized_mean * r["pixel_sigma_px"] - px_mean) <= 1e-6 * px_mean
     imu = kalibr_load(tmp_path / "k" / "imu.yaml")["imu0"]
     assert imu["model"] == "scale-misalignment"
     M_accel = np.array(imu["accelerometers"]["M"])

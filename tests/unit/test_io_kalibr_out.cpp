@@ -201,6 +201,36 @@ TEST_F(KalibrOut, ResultsTextHasKalibrsSections) {
   EXPECT_NE(text.find("[px]:     rms " + format_double(std::sqrt(2.0) * 0.25)), std::string::npos);
 }
 
+// With the residual details, the corner lines are Kalibr's mean, median and (population) std of the
+// error norms: here |r| = 1, 1, 5, 2 sigmas (mean 2.25, median 1.5, variance 10.75 / 4) and
+// sigma = 0.5 px.
+TEST_F(KalibrOut, ResultsTextWithDetailsHasKalibrsNormStatistics) {
+  result.cameras.resize(1);
+  dataset.cameras.resize(1);
+  result.pixel_sigma_px = 0.5;
+  result.details.emplace();
+  for (const auto& r : {std::pair<double, double>(0.0, 1.0), {1.0, 0.0}, {3.0, 4.0}, {0.0, -2.0}}) {
+    CornerResidual c;
+    c.du = r.first;
+    c.dv = r.second;
+    result.details->corners.push_back(c);
+  }
+  const std::string text = kalibr_results_text(result, dataset);
+  EXPECT_NE(text.find("Reprojection error (cam0):     mean 2.25, median 1.5, std: " + format_double(std::sqrt(2.6875)) +
+                      "\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("Reprojection error (cam0) [px]:     mean 1.125, median 0.75, std: " +
+                      format_double(std::sqrt(0.671875)) + "\n"),
+            std::string::npos)
+      << text;
+  // Without details: the RMS lines.
+  result.details.reset();
+  result.reprojection_rms_px = 0.25;
+  EXPECT_NE(kalibr_results_text(result, dataset).find("[px]:     rms " + format_double(std::sqrt(2.0) * 0.25)),
+            std::string::npos);
+}
+
 TEST_F(KalibrOut, MissingNoiseOrIntrinsicsIsRefusedAndNothingIsWritten) {
   Dataset without_noise = dataset;
   without_noise.has_imu_noise = false;

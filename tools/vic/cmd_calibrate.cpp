@@ -162,6 +162,8 @@ class CalibrateCommand : public Command {
     if (imu_noise_scale_option_->count() > 0) calibrator.set_imu_noise_scale(imu_noise_scale_);
     if (bias_walk_scale_option_->count() > 0) calibrator.set_bias_walk_scale(bias_walk_scale_);
     if (pixel_sigma_option_->count() > 0) calibrator.set_pixel_sigma_px(pixel_sigma_px_);
+    // results-imucam.txt's corner lines are Kalibr's norm statistics, from the per-corner residuals.
+    if (!kalibr_out_.empty()) calibrator.set_keep_residual_details(true);
     std::vector<GateArgument> gates;
     for (const std::string& text : gates_) gates.push_back(parse_gate(text));
 

@@ -3,6 +3,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+
 #include "bindings.hpp"
 
 namespace vic::python {
@@ -72,6 +74,42 @@ void bind_result(py::module_& m) {
           py::arg("name"), py::arg("value"),
           "(passed, actual) of a quality gate (`vic calibrate --gate NAME=VALUE`); the check is recorded "
           "in the result's JSON \"gates\".")
+      .def(
+          "corner_residuals",
+          [](const ResultHandle& self) {
+            const CornerResiduals c = self.corner_residuals();
+            const py::ssize_t n = static_cast<py::ssize_t>(c.point_id.size());
+            py::dict out;
+            out["frame_index"] = py::array_t<int32_t>(n, c.frame_index.data());
+            out["stamp_ns"] = py::array_t<int64_t>(n, c.stamp_ns.data());
+            out["point_id"] = py::array_t<int32_t>(n, c.point_id.data());
+            out["uv"] = matrix(c.uv.data(), n, 2);
+            out["residual"] = matrix(c.residual.data(), n, 2);
+            return out;
+          },
+          "Per corner in the solve (calibrate(..., keep_residual_details=True)): frame_index (into "
+          "frame_states()), stamp_ns, point_id, uv (n, 2; measured px) and residual (n, 2; (projected - "
+          "measured) / pixel sigma). vic.Error(INVALID_ARGUMENT) without details.")
+      .def(
+          "frame_states",
+          [](const ResultHandle& self) {
+            const FrameStates f = self.frame_states();
+            const py::ssize_t n = static_cast<py::ssize_t>(f.stamp_ns.size());
+            py::array_t<double> R_W_B({n, py::ssize_t{3}, py::ssize_t{3}});
+            std::copy(f.R_W_B.begin(), f.R_W_B.end(), R_W_B.mutable_data());
+            py::dict out;
+            out["stamp_ns"] = py::array_t<int64_t>(n, f.stamp_ns.data());
+            out["R_W_B"] = R_W_B;
+            out["p_W_B"] = matrix(f.p_W_B.data(), n, 3);
+            out["v_W_B"] = matrix(f.v_W_B.data(), n, 3);
+            out["gyro_bias"] = matrix(f.gyro_bias.data(), n, 3);
+            out["accel_bias"] = matrix(f.accel_bias.data(), n, 3);
+            out["R_W_T"] = matrix(self.R_W_T().data(), 3, 3);
+            return out;
+          },
+          "Per frame in the solve (calibrate(..., keep_residual_details=True)): stamp_ns, R_W_B (n, 3, 3), "
+          "p_W_B (m), v_W_B (m/s), gyro_bias (rad/s), accel_bias (m/s^2), each (n, 3), and R_W_T (3, 3): "
+          "p_T_B = R_W_T^T p_W_B. vic.Error(INVALID_ARGUMENT) without details.")
       .def("to_json", &ResultHandle::json, "The JSON text `vic calibrate --json` prints.")
       .def(
           "to_dict", [](const ResultHandle& self) { return py::module_::import("json").attr("loads")(self.json()); },

@@ -44,19 +44,21 @@ void bind_run(py::module_& m) {
   m.def(
       "calibrate",
       [](const Dataset& dataset, const std::string& backend, const std::string& imu_model, bool timeshift,
-         int max_iterations, bool verbose) {
+         int max_iterations, bool verbose, bool keep_residual_details) {
         CalibratorHandle calibrator = CalibratorHandle::create(backend_from_name(backend));
         calibrator.set_imu_model(imu_model_from_name(imu_model));
         calibrator.set_estimate_timeshift(timeshift);
         if (max_iterations > 0) calibrator.set_max_iterations(max_iterations);
         calibrator.set_verbose(verbose);
+        calibrator.set_keep_residual_details(keep_residual_details);
         py::gil_scoped_release release;
         std::shared_lock lock(dataset.mutex);
         return calibrator.run(dataset.handle);
       },
       py::arg("dataset"), py::arg("backend"), py::arg("imu_model"), py::arg("timeshift"),
-      py::arg("max_iterations") = 0, py::arg("verbose") = false,
-      "Calibrates the dataset (max_iterations 0: the library's default).");
+      py::arg("max_iterations") = 0, py::arg("verbose") = false, py::arg("keep_residual_details") = false,
+      "Calibrates the dataset (max_iterations 0: the library's default; keep_residual_details: "
+      "Result.corner_residuals() and frame_states()).");
 
   m.def(
       "diagnose",

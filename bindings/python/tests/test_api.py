@@ -191,6 +191,36 @@ def test_array_shapes_and_values_are_checked():
     assert "scaramuzza" in vic.camera_model_names()
 
 
+def test_residual_details_match_the_json_figures(small_dataset):
+    folder, _ = small_dataset
+    dataset = vic.load_dataset(folder)
+    result = vic.calibrate(dataset, keep_residual_details=True)
+    d = result.to_dict()["residuals"]
+    corners, frames = result.corner_residuals(), result.frame_states()
+    n = len(corners["point_id"])
+    assert corners["uv"].shape == corners["residual"].shape == (n, 2)
+    assert corners["stamp_ns"].dtype == np.int64 and corners["point_id"].dtype == np.int32
+    # One state per frame in the solve, stamped as the dataset's frames; the corners are those
+    # frames' points less the outliers, each stamped as its frame.
+    assert len(frames["stamp_ns"]) == d["frames_used"] and frames["R_W_B"].shape == (d["frames_used"], 3, 3)
+    points_of = {frame[0]: len(frame[1]) for frame in dataset.frames(0)}
+    assert all(int(t) in points_of for t in frames["stamp_ns"])
+    assert n == sum(points_of[int(t)] for t in frames["stamp_ns"]) - d["outliers_removed"]
+    np.testing.assert_array_equal(corners["stamp_ns"], frames["stamp_ns"][corners["frame_index"]])
+    # The per-axis RMS times the pixel sigma is the reprojection RMS (to the converged estimator's
+    # last sub-sigma step, which vic.h says the RMS does not re-evaluate); the mean bias over the
+    # frames is the result's.
+    rms_px = np.sqrt(np.mean(corners["residual"] ** 2)) * d["pixel_sigma_px"]
+    assert abs(rms_px - d["reprojection_rms_px"]) <= 1e-5 * d["reprojection_rms_px"]
+    np.testing.assert_allclose(frames["gyro_bias"].mean(axis=0), result.gyro_bias, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(frames["R_W_T"] @ frames["R_W_T"].T, np.eye(3), atol=1e-12)
+    without = vic.calibrate(dataset)
+    with pytest.raises(vic.Error) as caught:
+        without.corner_residuals()
+    assert caught.value.status is vic.Status.INVALID_ARGUMENT
+    assert "VIC_OPT_KEEP_RESIDUAL_DETAILS" in caught.value.message
+
+
 def test_calibrate_rejects_unknown_names_and_options(small_dataset):
     folder, _ = small_dataset
     dataset = vic.load_dataset(folder)

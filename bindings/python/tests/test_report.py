@@ -54,14 +54,21 @@ def test_report_is_self_contained_with_the_summary(report, diagnose_dataset):
     text = report.read_text()
     assert not re.search(r"https?://", text)
     sources = re.findall(r'src="([^"]*)"', text)
-    assert len(sources) == 3 and all(s.startswith("data:image/png;base64,") for s in sources)
+    # the data plots (3), the reprojection errors, the residual histogram, the trajectory
+    assert len(sources) == 6 and all(s.startswith("data:image/png;base64,") for s in sources)
     result = vic.calibrate(diagnose_dataset[0]).to_dict()
     camera = result["cameras"][0]
     assert f"{camera['timeshift_cam_imu'] * 1e3:.5g}" in text
     assert f"{camera['T_cam_imu'][0][3]:.6g}" in text
     for label in ("T_cam_imu", "p_imu_cam", "sigma", "S_g", "S_a", "gyro bias", "Diagnosis",
-                  "excitation", "Target observations", "cause timeshift", "validation_cost_base"):
+                  "excitation", "Target observations", "cause timeshift", "validation_cost_base",
+                  "Reprojection errors", "Normalised residuals", "Estimated trajectory"):
         assert label in text, label
+    # The details' figures are the calibration's: the per-axis RMS the result reports.
+    rms = re.search(r"reprojection RMS ([0-9.e-]+) px per axis", text)
+    assert rms and abs(float(rms.group(1)) - result["residuals"]["reprojection_rms_px"]) <= 1e-3 * float(rms.group(1))
+    frames = re.search(r"(\d+) frame states", text)
+    assert frames and int(frames.group(1)) == result["residuals"]["frames_used"]
 
 
 def test_report_from_a_result_file(small_dataset, tmp_path):
@@ -71,6 +78,7 @@ def test_report_from_a_result_file(small_dataset, tmp_path):
     assert "No dataset given" in (tmp_path / "only.html").read_text()
     run_vic("report", tmp_path / "r.json", "--dataset", folder, "--out", tmp_path / "both.html", check_code=0)
     assert (tmp_path / "both.html").read_text().count("data:image/png;base64,") == 3
+    assert "No residual details" in (tmp_path / "both.html").read_text()
     (tmp_path / "bad.json").write_text("{not json")
     proc = run_vic("report", tmp_path / "bad.json", "--out", tmp_path / "x.html", check_code=2)
     assert "bad.json" in proc.stderr and not (tmp_path / "x.html").exists()

@@ -15,7 +15,7 @@ Config = Union[None, Mapping[str, Any], PathLike]
 _TRUTH_KEYS = ("T_cam_imu", "timeshift_cam_imu", "line_delay", "S_g", "T_g", "S_a",
                "gyro_bias", "accel_bias", "gravity_target")
 
-_CALIBRATE_OPTIONS = ("max_iterations", "verbose")
+_CALIBRATE_OPTIONS = ("max_iterations", "verbose", "keep_residual_details")
 
 
 def load_dataset(path: PathLike, camchain: Optional[PathLike] = None, imu: Optional[PathLike] = None,
@@ -89,10 +89,12 @@ def check_calibrate_options(options: Mapping[str, Any]) -> None:
 def calibrate(dataset: Union[_vic.Dataset, PathLike], backend: str = "batch-ml",
               imu_model: str = "calibrated", timeshift: bool = True, **options: Any) -> _vic.Result:
     """Calibrates a Dataset (or a dataset folder) as `vic calibrate` does. Options: max_iterations
-    (int, the library's default when absent), verbose (bool: progress on stderr)."""
+    (int, the library's default when absent), verbose (bool: progress on stderr),
+    keep_residual_details (bool, batch-ml: Result.corner_residuals() and Result.frame_states())."""
     check_calibrate_options(options)
     return _vic.calibrate(_as_dataset(dataset), backend, imu_model, bool(timeshift),
-                          options.get("max_iterations") or 0, bool(options.get("verbose", False)))
+                          options.get("max_iterations") or 0, bool(options.get("verbose", False)),
+                          bool(options.get("keep_residual_details", False)))
 
 
 def diagnose(dataset: Union[_vic.Dataset, PathLike], base_model: Optional[str] = None,

@@ -5,7 +5,10 @@ RESULT_OR_DATASET is a result JSON (`vic calibrate --out r.json`; add --dataset 
 plots) or a dataset folder, which is calibrated first (--backend, --imu-model, --no-timeshift) and
 diagnosed when libvic can. The report holds the summary table (extrinsics, time shift, IMU
 intrinsics, sigmas, residual figures), the angular rate and specific force with the excitation per
-axis, the target observations over time and over the image, and the diagnosis when present.
+axis, the target observations over time and over the image, for a calibrated dataset folder
+(batch-ml) the reprojection errors over time and over the image, the normalised residual histogram
+against N(0, 1) (Hol 2010 Fig. 7) and the estimated trajectory in the target frame, and the diagnosis
+when present.
 """
 from __future__ import annotations
 
@@ -163,6 +166,73 @@ def frames_html(dataset: Any, camera: int) -> str:
             f"{len(frames)} frames, {len(uv)} corners.</p>")
 
 
+def residuals_html(corners: Dict[str, np.ndarray], pixel_sigma_px: float, width: int, height: int) -> str:
+    """The reprojection errors at the estimate: their norm over time and their vectors over the image."""
+    t = (corners["stamp_ns"] - corners["stamp_ns"][0]) * 1e-9
+    error_px = corners["residual"] * pixel_sigma_px
+    norm_px = np.linalg.norm(error_px, axis=1)
+    figure = _figure(9.0, 3.6)
+    over_time, over_image = figure.subplots(1, 2, width_ratios=[1.3, 1.0])
+    over_time.plot(t, norm_px, ".", ms=1, alpha=0.4)
+    over_time.set_xlabel("time (s)")
+    over_time.set_ylabel("reprojection error (px)")
+    # Every corner's error vector, magnified so that the largest spans ~5 % of the image.
+    scale = 0.05 * max(width, height) / max(float(norm_px.max()), 1e-12)
+    over_image.quiver(corners["uv"][:, 0], corners["uv"][:, 1], error_px[:, 0], error_px[:, 1], norm_px,
+                      angles="xy", scale_units="xy", scale=1.0 / scale, width=0.002, cmap="viridis")
+    over_image.set_xlim(0, width)
+    over_image.set_ylim(height, 0)  # v down, as the image
+    over_image.set_aspect("equal")
+    over_image.set_title(f"error vectors over the image (x{scale:.0f})")
+    rms_px = float(np.sqrt(np.mean(error_px ** 2)))
+    return (_img(figure, "reprojection errors") +
+            f"<p>{len(norm_px)} corners: reprojection RMS {_number(rms_px, 4)} px per axis, mean error norm "
+            f"{_number(float(norm_px.mean()), 4)} px, largest {_number(float(norm_px.max()), 4)} px.</p>")
+
+
+def residual_histogram_html(corners: Dict[str, np.ndarray]) -> str:
+    """The normalised residuals (both axes, in pixel sigmas) against the N(0, 1) density (Hol 2010
+    Fig. 7): a correct noise model makes them standard normal."""
+    r = corners["residual"].ravel()
+    figure = _figure(6.0, 3.4)
+    axes = figure.subplots()
+    limit = max(4.0, float(np.ceil(np.abs(r).max())))
+    axes.hist(r, bins=np.linspace(-limit, limit, 81), density=True, alpha=0.7, label="normalised residuals")
+    x = np.linspace(-limit, limit, 400)
+    axes.plot(x, np.exp(-0.5 * x * x) / np.sqrt(2.0 * np.pi), "k-", lw=1.2, label="N(0, 1)")
+    axes.set_xlabel("residual / pixel sigma")
+    axes.set_ylabel("density")
+    axes.legend(loc="upper right")
+    return (_img(figure, "normalised residual histogram") +
+            f"<p>{r.size} normalised residuals: mean {_number(float(r.mean()), 3)}, variance "
+            f"{_number(float(r.var()), 4)} (1 for a correct noise model).</p>")
+
+
+def trajectory_html(frames: Dict[str, np.ndarray]) -> str:
+    """The estimated IMU positions in the target frame, p_T_B = R_W_T^T p_W_B, in three views."""
+    p_T_B = frames["p_W_B"] @ frames["R_W_T"]  # rows: (R_W_T^T p_W_B)^T
+    figure = _figure(9.0, 3.2)
+    for axes, (i, j) in zip(figure.subplots(1, 3), ((0, 1), (0, 2), (1, 2))):
+        axes.plot(p_T_B[:, i], p_T_B[:, j], "-", lw=0.8)
+        axes.plot(p_T_B[:1, i], p_T_B[:1, j], "o", ms=4, label="start")
+        axes.set_xlabel(f"{AXES[i]}_T (m)")
+        axes.set_ylabel(f"{AXES[j]}_T (m)")
+        axes.set_aspect("equal", adjustable="datalim")
+    span = p_T_B.max(axis=0) - p_T_B.min(axis=0)
+    return (_img(figure, "estimated trajectory") +
+            f"<p>{len(p_T_B)} frame states; extent {_vector(list(span))} m (x, y, z of the target frame).</p>")
+
+
+def details_html(details: Dict[str, Any], pixel_sigma_px: float, width: int, height: int) -> List[str]:
+    """The three sections of the residual details (calibrate(..., keep_residual_details=True))."""
+    corners, frames = details["corners"], details["frames"]
+    if len(corners["residual"]) == 0:
+        return ["<h2>Reprojection errors</h2>", "<p>No corners in the solve.</p>"]
+    return ["<h2>Reprojection errors</h2>", residuals_html(corners, pixel_sigma_px, width, height),
+            "<h2>Normalised residuals</h2>", residual_histogram_html(corners),
+            "<h2>Estimated trajectory</h2>", trajectory_html(frames)]
+
+
 def diagnosis_html(diagnosis: Optional[Dict[str, Any]], note: str) -> str:
     if diagnosis is None:
         return f"<p>{html.escape(note)}</p>"
@@ -190,14 +260,24 @@ text-align:right;font-family:monospace}img{max-width:100%;display:block;margin:.
 
 
 def build_report(result: Dict[str, Any], dataset: Any = None, diagnosis: Optional[Dict[str, Any]] = None,
-                 title: str = "vic calibration report", diagnosis_note: str = "No diagnosis was run.") -> str:
-    """The report's HTML text: result is the `vic calibrate --json` object, dataset a vic.Dataset."""
+                 title: str = "vic calibration report", diagnosis_note: str = "No diagnosis was run.",
+                 details: Optional[Dict[str, Any]] = None) -> str:
+    """The report's HTML text: result is the `vic calibrate --json` object, dataset a vic.Dataset,
+    details {"corners": Result.corner_residuals(), "frames": Result.frame_states()} of camera 0
+    (with a dataset)."""
     parts = [f"<h1>{html.escape(title)}</h1>", "<h2>Summary</h2>", summary_html(result)]
     if dataset is not None:
         t_ns, gyro, accel = dataset.imu()
         parts += ["<h2>Angular rate, specific force and excitation</h2>", imu_html(t_ns, gyro, accel)]
         parts.append("<h2>Target observations</h2>")
         parts += [frames_html(dataset, camera) for camera in range(dataset.camera_count)]
+        if details is not None:
+            info = dataset.camera(0)
+            parts += details_html(details, float(result["residuals"]["pixel_sigma_px"]), info["width"],
+                                  info["height"])
+        else:
+            parts.append("<p>No residual details (the report was made from a result file): the reprojection "
+                         "errors, the residual histogram and the trajectory are left out.</p>")
     else:
         parts.append("<p>No dataset given (--dataset DIR): the data plots are left out.</p>")
     parts += ["<h2>Diagnosis</h2>", diagnosis_html(diagnosis, diagnosis_note)]
@@ -231,11 +311,16 @@ def main(argv: List[str]) -> int:
 
     source = Path(args.source)
     diagnosis, note = None, "No diagnosis: the report was made from a result file."
+    details = None
     if source.is_dir():
         print(f"loading {source}", file=sys.stderr)
         dataset = _api.load_dataset(source)
         print(f"calibrating with {args.backend} ({args.imu_model})", file=sys.stderr)
-        result = _api.calibrate(dataset, args.backend, args.imu_model, not args.no_timeshift).to_dict()
+        calibration = _api.calibrate(dataset, args.backend, args.imu_model, not args.no_timeshift,
+                                     keep_residual_details=args.backend == "batch-ml")
+        result = calibration.to_dict()
+        if args.backend == "batch-ml":
+            details = {"corners": calibration.corner_residuals(), "frames": calibration.frame_states()}
         print("diagnosing", file=sys.stderr)
         try:
             diagnosis = _api.diagnose(dataset)
@@ -250,7 +335,7 @@ def main(argv: List[str]) -> int:
     else:
         raise Error(Status.BAD_INPUT, f"{source}: no such result file or dataset folder")
     text = build_report(result, dataset, diagnosis, title=f"vic calibration report: {source.name}",
-                        diagnosis_note=note)
+                        diagnosis_note=note, details=details)
     write_atomically(Path(args.out), text)
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
