@@ -1,10 +1,40 @@
-/* Helpers shared by the C ABI tests (C99): substring test, temporary paths, whole-file reads. */
+/* Helpers shared by the C ABI tests (C99): the CHECK macros and their counters, substring test,
+ * temporary paths, whole-file reads. */
 #ifndef VIC_CAPI_TEST_UTIL_H
 #define VIC_CAPI_TEST_UTIL_H
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "vic/vic.h"
+
+/* Every CHECK counts in `checks`; a failed one prints FILE:LINE and counts in `failures`. */
+static int failures = 0;
+static int checks = 0;
+
+#define CHECK(cond)                                                          \
+  do {                                                                       \
+    ++checks;                                                                \
+    if (!(cond)) {                                                           \
+      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                            \
+    }                                                                        \
+  } while (0)
+
+/* Checks that a call returns `expected`; on a mismatch prints both and the thread's message. */
+#define CHECK_STATUS(call, expected)                                                           \
+  do {                                                                                         \
+    vic_status got_ = (call);                                                                  \
+    ++checks;                                                                                  \
+    if (got_ != (expected)) {                                                                  \
+      fprintf(stderr, "%s:%d: %s returned %s, expected %s (message: %s)\n", __FILE__, __LINE__, \
+              #call, vic_status_string(got_), vic_status_string(expected), vic_last_errmsg());  \
+      ++failures;                                                                              \
+    }                                                                                          \
+  } while (0)
+
+#define CHECK_OK(call) CHECK_STATUS(call, VIC_OK)
 
 static inline int contains(const char* text, const char* part) {
   return text != NULL && part != NULL && strstr(text, part) != NULL;

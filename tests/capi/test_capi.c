@@ -7,32 +7,6 @@
 
 #include "vic/vic.h"
 
-static int failures = 0;
-static int checks = 0;
-
-#define CHECK(cond)                                                          \
-  do {                                                                       \
-    ++checks;                                                                \
-    if (!(cond)) {                                                           \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                            \
-    }                                                                        \
-  } while (0)
-
-/* Checks that a call returns `expected`; on a mismatch prints both and the thread's message. */
-#define CHECK_STATUS(call, expected)                                                           \
-  do {                                                                                         \
-    vic_status got_ = (call);                                                                  \
-    ++checks;                                                                                  \
-    if (got_ != (expected)) {                                                                  \
-      fprintf(stderr, "%s:%d: %s returned %s, expected %s (message: %s)\n", __FILE__, __LINE__, \
-              #call, vic_status_string(got_), vic_status_string(expected), vic_last_errmsg());  \
-      ++failures;                                                                              \
-    }                                                                                          \
-  } while (0)
-
-#define CHECK_OK(call) CHECK_STATUS(call, VIC_OK)
-
 #include "capi_test_util.h"
 
 /* ------------------------------------------------------------------------------------------------ */

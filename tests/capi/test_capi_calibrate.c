@@ -13,31 +13,6 @@
 #include "capi_test_util.h"
 #include "vic/vic.h"
 
-static int failures = 0;
-static int checks = 0;
-
-#define CHECK(cond)                                                          \
-  do {                                                                       \
-    ++checks;                                                                \
-    if (!(cond)) {                                                           \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                            \
-    }                                                                        \
-  } while (0)
-
-#define CHECK_STATUS(call, expected)                                                           \
-  do {                                                                                         \
-    vic_status got_ = (call);                                                                  \
-    ++checks;                                                                                  \
-    if (got_ != (expected)) {                                                                  \
-      fprintf(stderr, "%s:%d: %s returned %s, expected %s (message: %s)\n", __FILE__, __LINE__, \
-              #call, vic_status_string(got_), vic_status_string(expected), vic_last_errmsg());  \
-      ++failures;                                                                              \
-    }                                                                                          \
-  } while (0)
-
-#define CHECK_OK(call) CHECK_STATUS(call, VIC_OK)
-
 /* Occurrences of part in text. */
 static int count_of(const char* text, const char* part) {
   int n = 0;

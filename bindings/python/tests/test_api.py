@@ -249,10 +249,12 @@ def test_simulate_dataset_in_memory_equals_the_folder(small_dataset):
     np.testing.assert_array_equal(truth_in_memory["T_cam_imu"], truth["T_cam_imu"])
 
 
-def test_the_gil_is_released_during_calibrate(small_dataset):
-    folder, _ = small_dataset
+def test_the_gil_is_released_during_calibrate(tmp_path):
+    # A long recording (30 s, 400 Hz IMU: a calibration of ~0.1-0.3 s), so that the call lasts far
+    # longer than the thread's start-up on any machine.
+    folder = tmp_path / "long"
+    vic.simulate(folder, {"seed": 13, "duration_s": 30, "imu_rate_hz": 400})
     dataset = vic.load_dataset(folder)
-    vic.calibrate(dataset)  # warm up
     done = threading.Event()
     spans = []
 
