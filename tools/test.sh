@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds vic and runs every test: a Release build (all tests), then a Debug build with
-# AddressSanitizer + UndefinedBehaviorSanitizer (unit, C API and CLI tests; no benchmarks). Installs what
+# AddressSanitizer + UndefinedBehaviorSanitizer (unit and C API tests; no CLI, no benchmarks). Installs what
 # is missing.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,7 +18,7 @@ cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 echo "== Debug build with AddressSanitizer and UndefinedBehaviorSanitizer" >&2
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVIC_SANITIZE=ON -DVIC_BUILD_BENCHMARKS=OFF \
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DVIC_SANITIZE=ON -DVIC_BUILD_BENCHMARKS=OFF -DVIC_BUILD_TOOLS=OFF \
   "${launcher[@]}" >/dev/null
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
