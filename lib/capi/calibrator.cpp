@@ -219,48 +219,55 @@ vic_status vic_calibrator_get_double(const vic_calibrator* calibrator, vic_optio
   });
 }
 
-vic_status vic_calibrator_fix_group(vic_calibrator* calibrator, const char* name) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
+namespace {
+
+// The group-mask calls below share one body: set or clear the named group's bit in a mask of
+// CalibrationOptions (fixed_groups or extra_groups), or read it.
+using GroupMask = unsigned vic::CalibrationOptions::*;
+
+vic_status set_group_bit(vic_calibrator* calibrator, const char* function, const char* name, GroupMask mask,
+                         bool on) {
+  return guard(slot_of(calibrator), function, [&](const char* fn) {
     require_non_null(fn, calibrator, "calibrator");
-    calibrator->options.fixed_groups |= vic::param_group_bit(group_of(fn, name));
+    const unsigned bit = vic::param_group_bit(group_of(fn, name));
+    unsigned& groups = calibrator->options.*mask;
+    groups = on ? (groups | bit) : (groups & ~bit);
   });
+}
+
+vic_status get_group_bit(const vic_calibrator* calibrator, const char* function, const char* name, GroupMask mask,
+                         int* out, const char* out_name) {
+  return guard(slot_of(calibrator), function, [&](const char* fn) {
+    require_non_null(fn, calibrator, "calibrator");
+    require_non_null(fn, out, out_name);
+    *out = (calibrator->options.*mask & vic::param_group_bit(group_of(fn, name))) != 0 ? 1 : 0;
+  });
+}
+
+}  // namespace
+
+vic_status vic_calibrator_fix_group(vic_calibrator* calibrator, const char* name) {
+  return set_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::fixed_groups, true);
 }
 
 vic_status vic_calibrator_free_group(vic_calibrator* calibrator, const char* name) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
-    require_non_null(fn, calibrator, "calibrator");
-    calibrator->options.fixed_groups &= ~vic::param_group_bit(group_of(fn, name));
-  });
+  return set_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::fixed_groups, false);
 }
 
 vic_status vic_calibrator_group_fixed(const vic_calibrator* calibrator, const char* name, int* fixed) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
-    require_non_null(fn, calibrator, "calibrator");
-    require_non_null(fn, fixed, "fixed");
-    *fixed = (calibrator->options.fixed_groups & vic::param_group_bit(group_of(fn, name))) != 0 ? 1 : 0;
-  });
+  return get_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::fixed_groups, fixed, "fixed");
 }
 
 vic_status vic_calibrator_estimate_group(vic_calibrator* calibrator, const char* name) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
-    require_non_null(fn, calibrator, "calibrator");
-    calibrator->options.extra_groups |= vic::param_group_bit(group_of(fn, name));
-  });
+  return set_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::extra_groups, true);
 }
 
 vic_status vic_calibrator_unestimate_group(vic_calibrator* calibrator, const char* name) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
-    require_non_null(fn, calibrator, "calibrator");
-    calibrator->options.extra_groups &= ~vic::param_group_bit(group_of(fn, name));
-  });
+  return set_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::extra_groups, false);
 }
 
 vic_status vic_calibrator_group_extra(const vic_calibrator* calibrator, const char* name, int* extra) {
-  return guard(slot_of(calibrator), __func__, [&](const char* fn) {
-    require_non_null(fn, calibrator, "calibrator");
-    require_non_null(fn, extra, "extra");
-    *extra = (calibrator->options.extra_groups & vic::param_group_bit(group_of(fn, name))) != 0 ? 1 : 0;
-  });
+  return get_group_bit(calibrator, __func__, name, &vic::CalibrationOptions::extra_groups, extra, "extra");
 }
 
 vic_status vic_calibrator_set_initial_T_cam_imu(vic_calibrator* calibrator, const double T_cam_imu[16]) {
