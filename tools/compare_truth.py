@@ -24,6 +24,18 @@ def p_imu_cam(T_cam_imu):
     return -T_cam_imu[:3, :3].T @ T_cam_imu[:3, 3]
 
 
+def errors_against_truth(truth, result):
+    """The first camera's errors (rotation d in rad, p_imu_cam in m, time shift in s) of a result
+    object against a truth.yaml mapping."""
+    cam = result["cameras"][0]
+    T_true = np.array(truth["T_cam_imu"], dtype=float)
+    T_est = np.array(cam["T_cam_imu"], dtype=float)
+    d = log_so3(T_est[:3, :3].T @ T_true[:3, :3])
+    dp = p_imu_cam(T_est) - p_imu_cam(T_true)
+    dt = cam["timeshift_cam_imu"] - float(truth["timeshift_cam_imu"])
+    return d, dp, dt
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: compare_truth.py TRUTH.yaml RESULT.json")
@@ -32,11 +44,8 @@ def main():
     with open(sys.argv[2]) as f:
         result = json.load(f)
     cam = result["cameras"][0]
-    T_true = np.array(truth["T_cam_imu"], dtype=float)
     T_est = np.array(cam["T_cam_imu"], dtype=float)
-    d = log_so3(T_est[:3, :3].T @ T_true[:3, :3])
-    dp = p_imu_cam(T_est) - p_imu_cam(T_true)
-    dt = cam["timeshift_cam_imu"] - float(truth["timeshift_cam_imu"])
+    d, dp, dt = errors_against_truth(truth, result)
     s_rot = np.array(cam["sigma_rotation_rad"])
     s_tr = np.array(cam["sigma_translation_m"])
     s_t = cam["sigma_timeshift_s"]

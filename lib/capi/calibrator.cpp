@@ -26,11 +26,44 @@ void require_range(const char* function, const char* option, int64_t value, int6
   }
 }
 
-void require_finite_at_least(const char* function, const char* option, double value, double low, bool inclusive) {
-  if (!std::isfinite(value) || value < low || (!inclusive && value == low)) {
-    throw_invalid_argument(function, std::string(option) + " = " + std::to_string(value) + " must be finite and " +
-                                         (inclusive ? ">= " : "> ") + std::to_string(low));
+// The floating-point options that are plain members of CalibrationOptions, with their lower bound
+// (VIC_OPT_INITIAL_LINE_DELAY, an optional of any sign, is handled apart).
+struct DoubleOption {
+  vic_option option;
+  const char* name;
+  double vic::CalibrationOptions::*member;
+  double low;
+  bool low_allowed;  // whether value == low is valid
+};
+
+constexpr DoubleOption kDoubleOptions[] = {
+    {VIC_OPT_PIXEL_SIGMA_PX, "VIC_OPT_PIXEL_SIGMA_PX", &vic::CalibrationOptions::pixel_sigma_px, 0.0, true},
+    {VIC_OPT_GRAVITY, "VIC_OPT_GRAVITY", &vic::CalibrationOptions::gravity, 0.0, false},
+    {VIC_OPT_ROBUST_THRESHOLD_SIGMAS, "VIC_OPT_ROBUST_THRESHOLD_SIGMAS",
+     &vic::CalibrationOptions::robust_threshold_sigmas, 0.0, false},
+    {VIC_OPT_OUTLIER_REJECTION_SIGMAS, "VIC_OPT_OUTLIER_REJECTION_SIGMAS",
+     &vic::CalibrationOptions::outlier_rejection_sigmas, 0.0, true},
+    {VIC_OPT_IMU_NOISE_SCALE, "VIC_OPT_IMU_NOISE_SCALE", &vic::CalibrationOptions::imu_noise_scale, 0.0, false},
+    {VIC_OPT_BIAS_WALK_SCALE, "VIC_OPT_BIAS_WALK_SCALE", &vic::CalibrationOptions::bias_walk_scale, 0.0, false},
+};
+
+// The table entry of `option`; an integer option or an unknown one is an invalid argument.
+const DoubleOption& double_option(const char* function, vic_option option, const char* integer_call) {
+  for (const DoubleOption& entry : kDoubleOptions) {
+    if (entry.option == option) return entry;
   }
+  switch (option) {
+    case VIC_OPT_IMU_MODEL:
+    case VIC_OPT_ESTIMATE_TIMESHIFT:
+    case VIC_OPT_MAX_ITERATIONS:
+    case VIC_OPT_VERBOSE:
+    case VIC_OPT_ROBUST_LOSS:
+    case VIC_OPT_KEEP_RESIDUAL_DETAILS:
+      throw_invalid_argument(function, "option " + std::to_string(static_cast<int>(option)) +
+                                           " is an integer option (" + integer_call + ")");
+    default: break;
+  }
+  throw_invalid_argument(function, "unknown option " + std::to_string(static_cast<int>(option)));
 }
 
 // The group named `name` (parameter_groups.hpp's names; every group the engine defines).
@@ -152,45 +185,17 @@ vic_status vic_calibrator_set_double(vic_calibrator* calibrator, vic_option opti
   return guard(slot_of(calibrator), __func__, [&](const char* fn) {
     require_non_null(fn, calibrator, "calibrator");
     vic::CalibrationOptions& options = calibrator->options;
-    switch (option) {
-      case VIC_OPT_PIXEL_SIGMA_PX:
-        require_finite_at_least(fn, "VIC_OPT_PIXEL_SIGMA_PX", value, 0.0, true);
-        options.pixel_sigma_px = value;
-        return;
-      case VIC_OPT_GRAVITY:
-        require_finite_at_least(fn, "VIC_OPT_GRAVITY", value, 0.0, false);
-        options.gravity = value;
-        return;
-      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS:
-        require_finite_at_least(fn, "VIC_OPT_ROBUST_THRESHOLD_SIGMAS", value, 0.0, false);
-        options.robust_threshold_sigmas = value;
-        return;
-      case VIC_OPT_OUTLIER_REJECTION_SIGMAS:
-        require_finite_at_least(fn, "VIC_OPT_OUTLIER_REJECTION_SIGMAS", value, 0.0, true);
-        options.outlier_rejection_sigmas = value;
-        return;
-      case VIC_OPT_IMU_NOISE_SCALE:
-        require_finite_at_least(fn, "VIC_OPT_IMU_NOISE_SCALE", value, 0.0, false);
-        options.imu_noise_scale = value;
-        return;
-      case VIC_OPT_BIAS_WALK_SCALE:
-        require_finite_at_least(fn, "VIC_OPT_BIAS_WALK_SCALE", value, 0.0, false);
-        options.bias_walk_scale = value;
-        return;
-      case VIC_OPT_INITIAL_LINE_DELAY:
-        if (!std::isfinite(value)) throw_invalid_argument(fn, "VIC_OPT_INITIAL_LINE_DELAY must be finite");
-        options.initial_line_delay = value;
-        return;
-      case VIC_OPT_IMU_MODEL:
-      case VIC_OPT_ESTIMATE_TIMESHIFT:
-      case VIC_OPT_MAX_ITERATIONS:
-      case VIC_OPT_VERBOSE:
-      case VIC_OPT_ROBUST_LOSS:
-      case VIC_OPT_KEEP_RESIDUAL_DETAILS:
-        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
-                                       " is an integer option (vic_calibrator_set_int)");
+    if (option == VIC_OPT_INITIAL_LINE_DELAY) {
+      if (!std::isfinite(value)) throw_invalid_argument(fn, "VIC_OPT_INITIAL_LINE_DELAY must be finite");
+      options.initial_line_delay = value;
+      return;
     }
-    throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
+    const DoubleOption& entry = double_option(fn, option, "vic_calibrator_set_int");
+    if (!std::isfinite(value) || value < entry.low || (!entry.low_allowed && value == entry.low)) {
+      throw_invalid_argument(fn, std::string(entry.name) + " = " + std::to_string(value) + " must be finite and " +
+                                     (entry.low_allowed ? ">= " : "> ") + std::to_string(entry.low));
+    }
+    options.*entry.member = value;
   });
 }
 
@@ -198,24 +203,11 @@ vic_status vic_calibrator_get_double(const vic_calibrator* calibrator, vic_optio
   return guard(slot_of(calibrator), __func__, [&](const char* fn) {
     require_non_null(fn, calibrator, "calibrator");
     require_non_null(fn, value, "value");
-    switch (option) {
-      case VIC_OPT_PIXEL_SIGMA_PX: *value = calibrator->options.pixel_sigma_px; return;
-      case VIC_OPT_GRAVITY: *value = calibrator->options.gravity; return;
-      case VIC_OPT_ROBUST_THRESHOLD_SIGMAS: *value = calibrator->options.robust_threshold_sigmas; return;
-      case VIC_OPT_OUTLIER_REJECTION_SIGMAS: *value = calibrator->options.outlier_rejection_sigmas; return;
-      case VIC_OPT_IMU_NOISE_SCALE: *value = calibrator->options.imu_noise_scale; return;
-      case VIC_OPT_BIAS_WALK_SCALE: *value = calibrator->options.bias_walk_scale; return;
-      case VIC_OPT_INITIAL_LINE_DELAY: *value = calibrator->options.initial_line_delay.value_or(0.0); return;
-      case VIC_OPT_IMU_MODEL:
-      case VIC_OPT_ESTIMATE_TIMESHIFT:
-      case VIC_OPT_MAX_ITERATIONS:
-      case VIC_OPT_VERBOSE:
-      case VIC_OPT_ROBUST_LOSS:
-      case VIC_OPT_KEEP_RESIDUAL_DETAILS:
-        throw_invalid_argument(fn, "option " + std::to_string(static_cast<int>(option)) +
-                                       " is an integer option (vic_calibrator_get_int)");
+    if (option == VIC_OPT_INITIAL_LINE_DELAY) {
+      *value = calibrator->options.initial_line_delay.value_or(0.0);
+      return;
     }
-    throw_invalid_argument(fn, "unknown option " + std::to_string(static_cast<int>(option)));
+    *value = calibrator->options.*double_option(fn, option, "vic_calibrator_get_int").member;
   });
 }
 

@@ -18,25 +18,16 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 import yaml
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from compare_truth import errors_against_truth  # noqa: E402  (the tool's error definitions)
+
 KALIBR_WALL_S = 31.0
 KALIBR_PEAK_MIB = 434.0
 KALIBR_ERRORS = (0.06, 0.27, 5.0)  # mrad, mm, us
-
-
-def log_so3(R):
-    c = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
-    angle = np.arccos(c)
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    return 0.5 * w if angle < 1e-9 else angle / (2.0 * np.sin(angle)) * w
-
-
-def p_imu_cam(T):
-    return -T[:3, :3].T @ T[:3, 3]
 
 
 def run_measured(cmd):
@@ -61,12 +52,7 @@ def run_measured(cmd):
 def errors(truth_path, result):
     with open(truth_path) as f:
         truth = yaml.safe_load(f)
-    cam = result["cameras"][0]
-    T_true = np.array(truth["T_cam_imu"], dtype=float)
-    T_est = np.array(cam["T_cam_imu"], dtype=float)
-    d = log_so3(T_est[:3, :3].T @ T_true[:3, :3])
-    dp = p_imu_cam(T_est) - p_imu_cam(T_true)
-    dt = cam["timeshift_cam_imu"] - float(truth["timeshift_cam_imu"])
+    d, dp, dt = errors_against_truth(truth, result)
     return np.linalg.norm(d) * 1e3, np.linalg.norm(dp) * 1e3, abs(dt) * 1e6
 
 
