@@ -5,6 +5,8 @@ include(GoogleTest)
 file(GLOB _unit_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
 add_executable(vic_unit_tests ${_unit_sources})
 target_link_libraries(vic_unit_tests PRIVATE vic_engine GTest::gtest GTest::gtest_main)
+# tests/common: the simulated setups that unit tests and benchmarks share.
+target_include_directories(vic_unit_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common")
 target_compile_definitions(vic_unit_tests PRIVATE
   VIC_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(vic_unit_tests DISCOVERY_TIMEOUT 120

@@ -6,6 +6,7 @@ foreach(src IN LISTS _bench_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE vic_engine)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/common")
   target_compile_definitions(${name} PRIVATE
     VIC_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   list(APPEND _bench_targets ${name})

@@ -22,6 +22,7 @@
 #include "io/euroc.hpp"
 #include "io/number_format.hpp"
 #include "sim/static_imu.hpp"
+#include "static_imu_setups.hpp"
 
 namespace {
 
@@ -50,22 +51,6 @@ void report(const char* what, int runs, const std::function<void()>& f) {
               what, wall[wall.size() / 2], wall.front(), cpu[cpu.size() / 2], cpu.front(), runs);
 }
 
-// EuRoC-like noise (ADIS16448), different on each axis.
-vic::StaticImuConfig euroc_like(double duration_s, uint64_t seed) {
-  vic::StaticImuConfig c;
-  c.seed = seed;
-  c.duration_s = duration_s;
-  c.rate_hz = 200.0;
-  c.gyro.noise_density << 1.6e-4, 1.7e-4, 1.8e-4;
-  c.gyro.random_walk << 2.0e-5, 1.9e-5, 2.2e-5;
-  c.gyro.initial_bias << 0.01, -0.02, 0.005;
-  c.accel.noise_density << 2.0e-3, 2.1e-3, 1.9e-3;
-  c.accel.random_walk << 3.0e-3, 2.5e-3, 3.5e-3;
-  c.accel.initial_bias << 0.05, -0.1, 0.2;
-  c.a_B << 0.3, -0.2, 9.8;
-  return c;
-}
-
 std::string imu_csv(const std::vector<vic::ImuSample>& imu) {
   std::string text =
       "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
@@ -87,7 +72,7 @@ std::string imu_csv(const std::vector<vic::ImuSample>& imu) {
 
 void speed(int runs) {
   std::printf("speed: 2 h at 200 Hz, EuRoC-like noise\n");
-  const std::vector<vic::ImuSample> imu = vic::simulate_static_imu(euroc_like(7200.0, 1));
+  const std::vector<vic::ImuSample> imu = vic::simulate_static_imu(vic::test::euroc_like_static_imu(7200.0, 1));
   const size_t n = imu.size();
   std::printf("  %zu samples x 6 axes\n", n);
   vic::NoiseIdentification result;
@@ -159,7 +144,7 @@ void monte_carlo(int seeds) {
   int warned = 0;
   const double start = cpu_s();
   for (int s = 1; s <= seeds; ++s) {
-    const vic::StaticImuConfig c = euroc_like(1800.0, 1000 + static_cast<uint64_t>(s));
+    const vic::StaticImuConfig c = vic::test::euroc_like_static_imu(1800.0, 1000 + static_cast<uint64_t>(s));
     const vic::NoiseIdentification r = vic::identify_imu_noise(vic::simulate_static_imu(c), "sim");
     warned += !r.warnings.empty();
     for (const std::string& w : r.warnings) std::printf("  seed %d warning: %s\n", 1000 + s, w.c_str());

@@ -12,25 +12,10 @@
 #include "estimate/noise_identification.hpp"
 #include "io/euroc.hpp"
 #include "sim/static_imu.hpp"
+#include "static_imu_setups.hpp"
 
 namespace vic {
 namespace {
-
-// EuRoC-like noise (ADIS16448), different on each axis so the worst axis matters.
-StaticImuConfig euroc_like(double duration_s, uint64_t seed) {
-  StaticImuConfig c;
-  c.seed = seed;
-  c.duration_s = duration_s;
-  c.rate_hz = 200.0;
-  c.gyro.noise_density << 1.6e-4, 1.7e-4, 1.8e-4;
-  c.gyro.random_walk << 2.0e-5, 1.9e-5, 2.2e-5;
-  c.gyro.initial_bias << 0.01, -0.02, 0.005;
-  c.accel.noise_density << 2.0e-3, 2.1e-3, 1.9e-3;
-  c.accel.random_walk << 3.0e-3, 2.5e-3, 3.5e-3;
-  c.accel.initial_bias << 0.05, -0.1, 0.2;
-  c.a_B << 0.3, -0.2, 9.8;
-  return c;
-}
 
 // Runs f and returns the vic::Error it throws (status VIC_OK if it throws none).
 template <class F>
@@ -57,7 +42,7 @@ bool any_warning_contains(const NoiseIdentification& r, const std::string& part)
 TEST(NoiseIdentification, RecoversSimulatedWhiteNoiseAndRandomWalk) {
   int intervals = 0, covered = 0;
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    const StaticImuConfig c = euroc_like(1800.0, seed);
+    const StaticImuConfig c = test::euroc_like_static_imu(1800.0, seed);
     const NoiseIdentification r = identify_imu_noise(simulate_static_imu(c), "sim");
     EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
     const NoiseTriadEstimate* triads[2] = {&r.gyro, &r.accel};
@@ -83,7 +68,8 @@ TEST(NoiseIdentification, RecoversSimulatedWhiteNoiseAndRandomWalk) {
 }
 
 TEST(NoiseIdentification, KalibrKeysTakeTheWorstAxis) {
-  const NoiseIdentification r = identify_imu_noise(simulate_static_imu(euroc_like(600.0, 7)), "sim");
+  const NoiseIdentification r =
+      identify_imu_noise(simulate_static_imu(test::euroc_like_static_imu(600.0, 7)), "sim");
   auto max_of = [](const NoiseTriadEstimate& t, double NoiseAxisEstimate::*field) {
     return std::max({t.axes[0].*field, t.axes[1].*field, t.axes[2].*field});
   };
@@ -111,7 +97,7 @@ TEST(NoiseIdentification, KalibrKeysTakeTheWorstAxis) {
 }
 
 TEST(NoiseIdentification, SameInputSameOutput) {
-  const std::vector<ImuSample> imu = simulate_static_imu(euroc_like(300.0, 3));
+  const std::vector<ImuSample> imu = simulate_static_imu(test::euroc_like_static_imu(300.0, 3));
   const NoiseIdentification a = identify_imu_noise(imu, "sim");
   const NoiseIdentification b = identify_imu_noise(imu, "sim");
   for (int i = 0; i < 3; ++i) {
@@ -124,7 +110,7 @@ TEST(NoiseIdentification, SameInputSameOutput) {
 // Bias instability (flicker) and a rate ramp: reported by the Allan fit, with warnings that the
 // white + random-walk model leaves them out.
 TEST(NoiseIdentification, ReportsBiasInstabilityAndRateRamp) {
-  StaticImuConfig c = euroc_like(1800.0, 11);
+  StaticImuConfig c = test::euroc_like_static_imu(1800.0, 11);
   const double B = 3e-4, R = 1e-3;
   c.gyro.bias_instability.setConstant(B);
   c.accel.rate_ramp.setConstant(R);
@@ -138,7 +124,8 @@ TEST(NoiseIdentification, ReportsBiasInstabilityAndRateRamp) {
 }
 
 TEST(NoiseIdentification, ShortRecordingWarnsThatTheRandomWalkNeedsLonger) {
-  const NoiseIdentification r = identify_imu_noise(simulate_static_imu(euroc_like(60.0, 5)), "sim");
+  const NoiseIdentification r =
+      identify_imu_noise(simulate_static_imu(test::euroc_like_static_imu(60.0, 5)), "sim");
   ASSERT_TRUE(any_warning_contains(r, "gyroscope_random_walk: this 60 s recording"));
   EXPECT_TRUE(any_warning_contains(r, "at rest would identify it to +-20 %"));
   // No such warning for the accelerometer's random walk: it dominates after ~1 s.
@@ -149,7 +136,7 @@ TEST(NoiseIdentification, ShortRecordingWarnsThatTheRandomWalkNeedsLonger) {
 // [0, upper bound], their white noise keeps its interval, and a Kalibr key from such an axis holds
 // the upper bound, with a warning.
 TEST(NoiseIdentification, WhiteNoiseOnlyGivesRandomWalkUpperBounds) {
-  StaticImuConfig c = euroc_like(60.0, 8);
+  StaticImuConfig c = test::euroc_like_static_imu(60.0, 8);
   c.gyro.random_walk.setZero();
   c.accel.random_walk.setZero();
   const NoiseIdentification r = identify_imu_noise(simulate_static_imu(c), "sim");
@@ -180,7 +167,7 @@ TEST(NoiseIdentification, WhiteNoiseOnlyGivesRandomWalkUpperBounds) {
 }
 
 TEST(NoiseIdentification, MovedUnitIsNotStatic) {
-  std::vector<ImuSample> imu = simulate_static_imu(euroc_like(120.0, 2));
+  std::vector<ImuSample> imu = simulate_static_imu(test::euroc_like_static_imu(120.0, 2));
   // At t = 60 s the unit turns by 1 rad about x in 2 s and stays there.
   const double g = std::hypot(0.2, 9.8);
   for (size_t k = 0; k < imu.size(); ++k) {
@@ -198,7 +185,7 @@ TEST(NoiseIdentification, MovedUnitIsNotStatic) {
 }
 
 TEST(NoiseIdentification, KnockIsAWarningNotMotion) {
-  std::vector<ImuSample> imu = simulate_static_imu(euroc_like(120.0, 4));
+  std::vector<ImuSample> imu = simulate_static_imu(test::euroc_like_static_imu(120.0, 4));
   for (size_t k = 12000; k < 12010; ++k) imu[k].accel.z() += 2.0;  // 2 m/s^2 for 50 ms
   const NoiseIdentification r = identify_imu_noise(imu, "sim");
   EXPECT_TRUE(any_warning_contains(r, "a disturbance at t = 60")) << r.warnings.size();
@@ -214,14 +201,14 @@ TEST(NoiseIdentification, EurocCalibrationSequenceMoves) {
 }
 
 TEST(NoiseIdentification, BadInputGetsClearMessages) {
-  const std::vector<ImuSample> good = simulate_static_imu(euroc_like(30.0, 9));
+  const std::vector<ImuSample> good = simulate_static_imu(test::euroc_like_static_imu(30.0, 9));
   auto expect_bad = [](const std::vector<ImuSample>& imu, const std::string& part) {
     const Error e = error_of([&] { identify_imu_noise(imu, "imu.csv"); });
     EXPECT_EQ(e.status(), VIC_ERROR_BAD_INPUT) << part;
     EXPECT_TRUE(contains(e.what(), "imu.csv: ")) << e.what();
     EXPECT_TRUE(contains(e.what(), part)) << e.what();
   };
-  expect_bad(simulate_static_imu(euroc_like(5.0, 9)), "the recording is too short: 5.0 s");
+  expect_bad(simulate_static_imu(test::euroc_like_static_imu(5.0, 9)), "the recording is too short: 5.0 s");
   expect_bad({}, "too short");
 
   std::vector<ImuSample> imu = good;
@@ -246,7 +233,7 @@ TEST(NoiseIdentification, BadInputGetsClearMessages) {
 }
 
 TEST(NoiseIdentification, FewGapsAreAWarning) {
-  std::vector<ImuSample> imu = simulate_static_imu(euroc_like(60.0, 6));
+  std::vector<ImuSample> imu = simulate_static_imu(test::euroc_like_static_imu(60.0, 6));
   imu.erase(imu.begin() + 5000, imu.begin() + 5003);
   const NoiseIdentification r = identify_imu_noise(imu, "sim");
   EXPECT_TRUE(any_warning_contains(r, "1 gaps in the time stamps lack 3 samples")) << r.warnings.size();
