@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 
 namespace {
@@ -44,8 +45,7 @@ void report(const char* what, int runs, const std::function<void()>& f) {
 }  // namespace
 
 int main() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  const std::string folder = std::string(env != nullptr ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
+  const std::string folder = vic::test::euroc_dir();
   if (!std::filesystem::is_directory(folder)) {
     std::printf("bench_io: %s not found; skipped\n", folder.c_str());
     return 0;

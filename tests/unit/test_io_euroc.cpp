@@ -7,17 +7,13 @@
 #include <random>
 #include <set>
 
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 #include "io/kalibr_yaml.hpp"
 #include "test_io_util.hpp"
 
 namespace vic::test {
 namespace {
-
-std::string euroc_folder() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  return std::string(env != nullptr ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
-}
 
 void expect_same_dataset(const Dataset& a, const Dataset& b) {
   ASSERT_EQ(a.imu.size(), b.imu.size());
@@ -90,7 +86,7 @@ void count_rows(const std::string& path, size_t* rows, size_t* distinct_first_fi
 }
 
 TEST(EurocRealData, LoadsWithTheReadmeFigures) {
-  const std::string folder = euroc_folder();
+  const std::string folder = euroc_dir();
   if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " not found";
   const Dataset d = load_dataset(folder);
 
@@ -153,7 +149,7 @@ TEST(EurocRealData, LoadsWithTheReadmeFigures) {
 class EurocIo : public IoTest {};
 
 TEST_F(EurocIo, RealDataRoundTripsExactly) {
-  const std::string folder = euroc_folder();
+  const std::string folder = euroc_dir();
   if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " not found";
   const Dataset original = load_dataset(folder);
   write_dataset(original, path("copy"));

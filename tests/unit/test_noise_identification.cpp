@@ -12,6 +12,7 @@
 #include "estimate/noise_identification.hpp"
 #include "io/euroc.hpp"
 #include "sim/static_imu.hpp"
+#include "euroc_reference.hpp"
 #include "static_imu_setups.hpp"
 
 namespace vic {
@@ -192,9 +193,7 @@ TEST(NoiseIdentification, KnockIsAWarningNotMotion) {
 }
 
 TEST(NoiseIdentification, EurocCalibrationSequenceMoves) {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  const std::string data = env != nullptr ? env : VIC_SHARED_DATA_DIR;
-  const std::string csv = data + "/euroc-imu-april-cam0/mav0/imu0/data.csv";
+  const std::string csv = test::euroc_dir() + "/mav0/imu0/data.csv";
   const Error e = error_of([&] { identify_imu_noise(load_imu_csv(csv), csv); });
   EXPECT_EQ(e.status(), VIC_ERROR_NOT_OBSERVABLE) << e.what();
   EXPECT_TRUE(contains(e.what(), "the recording is not static")) << e.what();
