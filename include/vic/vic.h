@@ -324,8 +324,11 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_yaml(const vic_result* resu
  * the intrinsics in Kalibr's scale-misalignment terms M_accel, M_gyro, A, C_gyro_i) and
  * results-imucam.txt. Kalibr's IMU frame is the accelerometer triad's where vic's is the gyroscope
  * triad's: README "Kalibr outputs" gives the mapping. The intrinsics come from the result, else from
- * the dataset's camera of the same name; the noise from the dataset. VIC_ERROR_INVALID_ARGUMENT when
- * the dataset has no IMU noise or a camera no intrinsics; VIC_ERROR_IO when a file cannot be written. */
+ * the dataset's camera of the same name; the noise from the dataset. results-imucam.txt's IMU error
+ * lines are per IMU sample (README "What the IMU error lines mean") when the result kept
+ * VIC_OPT_KEEP_RESIDUAL_DETAILS, else "n/a". VIC_ERROR_INVALID_ARGUMENT when the dataset has no IMU
+ * noise or a camera no intrinsics, or (with details) when its IMU samples do not span the result's
+ * frames; VIC_ERROR_IO when a file cannot be written. */
 VIC_EXPORT VIC_NODISCARD vic_status vic_result_write_kalibr(const vic_result* result, const vic_dataset* dataset,
                                                             const char* dir);
 
@@ -787,6 +790,46 @@ VIC_EXPORT VIC_NODISCARD vic_status vic_diagnosis_gain(const vic_diagnosis* diag
                                                        double* validation_cost_extended,
                                                        double* validation_rms_px_base,
                                                        double* validation_rms_px_extended);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* ekf-pem validation                                                                             */
+/* ---------------------------------------------------------------------------------------------- */
+
+/* ekf-pem (Hol et al. 2010 Sec. 5) estimates on the first frames and keeps the last 30 % for
+ * validation: its EKF runs over every frame with the estimate, and with the initial guess, and the
+ * validation part's normalised innovations (Hol 2010 eq. 29; 2 per corner) are summarised. For a
+ * correct model with correct parameters they are white N(0, 1): mean 0, variance 1, the Ljung-Box
+ * statistic Q = n (n + 2) sum_{k=1..m} rho_k^2 / (n - k) over m lags ~ chi-square(m), and the
+ * histogram matches N(0, 1)'s counts (Hol 2010 Fig. 7). JSON "validation" (README "ekf-pem
+ * validation"). Other backends and ground truths have none. */
+typedef enum vic_validation_point {
+  VIC_VALIDATION_ESTIMATE = 0,      /* the EKF with the estimate */
+  VIC_VALIDATION_INITIAL_GUESS = 1  /* the EKF with the initial guess (Fig. 7's "wrong parameters") */
+} vic_validation_point;
+
+/* 1 when the result holds validation statistics at `which`, 0 when not (another backend, a ground
+ * truth, the EKF failed at the initial guess, an unknown `which`, a NULL handle). */
+VIC_EXPORT int vic_result_has_validation(const vic_result* result, vic_validation_point which);
+/* The statistics at `which`: validation frames, normalised innovations n, their mean and variance,
+ * the Ljung-Box statistic Q, its lags m and p-value P(chi-square(m) > Q) (small: not white). Any
+ * pointer may be NULL. VIC_ERROR_INVALID_ARGUMENT (nothing written) when vic_result_has_validation
+ * is 0. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_validation(const vic_result* result,
+                                                          vic_validation_point which, int* frames,
+                                                          int* count, double* mean, double* variance,
+                                                          double* ljung_box_q, int* ljung_box_lags,
+                                                          double* ljung_box_p);
+/* The histogram at `which` over equal bins on [-4, 4]: *bins (may be NULL) is set to the number of
+ * bins B; edges[B + 1], counts[B] (innovations per bin) and expected[B] (N(0, 1)'s expected counts
+ * for n values) are copied into the arrays that are not NULL, which must hold `capacity` >= B bins
+ * (edges capacity + 1). All three NULL: only *bins is set. A capacity below B with an array given,
+ * or no statistics (vic_result_has_validation 0), gives VIC_ERROR_INVALID_ARGUMENT and copies
+ * nothing. */
+VIC_EXPORT VIC_NODISCARD vic_status vic_result_validation_histogram(const vic_result* result,
+                                                                    vic_validation_point which,
+                                                                    size_t capacity, double* edges,
+                                                                    int64_t* counts, double* expected,
+                                                                    size_t* bins);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -325,6 +325,21 @@ struct FrameStates {
   std::vector<double> R_W_B, p_W_B, v_W_B, gyro_bias, accel_bias;
 };
 
+// ekf-pem's validation statistics (vic.h "ekf-pem validation"): the validation part's normalised
+// innovations, with the histogram of Hol 2010 Fig. 7 (edges has one entry more than counts).
+struct ValidationStatistics {
+  int frames = 0;
+  int count = 0;
+  double mean = 0.0;
+  double variance = 0.0;
+  double ljung_box_q = 0.0;
+  int ljung_box_lags = 0;
+  double ljung_box_p = 1.0;
+  std::vector<double> edges;
+  std::vector<int64_t> counts;
+  std::vector<double> expected;  // N(0, 1)'s counts per bin for `count` values
+};
+
 // The outcome of one quality gate.
 struct GateOutcome {
   bool passed = false;
@@ -447,6 +462,25 @@ class ResultHandle {
     p.covariance.resize(n * n);
     check(vic_result_parameter_covariance(get(), p.covariance.data(), p.covariance.size()));
     return p;
+  }
+
+  // ekf-pem validation (vic.h "ekf-pem validation"); validation() throws StatusError
+  // (VIC_ERROR_INVALID_ARGUMENT) when has_validation(which) is false.
+  bool has_validation(vic_validation_point which = VIC_VALIDATION_ESTIMATE) const {
+    return vic_result_has_validation(get(), which) == 1;
+  }
+  ValidationStatistics validation(vic_validation_point which = VIC_VALIDATION_ESTIMATE) const {
+    ValidationStatistics v;
+    check(vic_result_validation(get(), which, &v.frames, &v.count, &v.mean, &v.variance, &v.ljung_box_q,
+                                &v.ljung_box_lags, &v.ljung_box_p));
+    size_t bins = 0;
+    check(vic_result_validation_histogram(get(), which, 0, nullptr, nullptr, nullptr, &bins));
+    v.edges.resize(bins + 1);
+    v.counts.resize(bins);
+    v.expected.resize(bins);
+    check(vic_result_validation_histogram(get(), which, bins, v.edges.data(), v.counts.data(), v.expected.data(),
+                                          nullptr));
+    return v;
   }
 
   // Residual details (calibrated with CalibratorHandle::set_keep_residual_details(true)).

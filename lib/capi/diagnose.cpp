@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 
@@ -14,23 +13,15 @@ struct vic_diagnosis {
   explicit vic_diagnosis(vic::Diagnosis d) : diagnosis(std::move(d)) {}
   vic::Diagnosis diagnosis;
   vic::capi::ErrorSlot error;
-  mutable std::once_flag json_once;  // the JSON, built on first use (once, even from concurrent readers)
-  mutable std::string json;
+  vic::capi::LazyText json;
 };
 
 using vic::capi::guard;
 using vic::capi::require_index;
 using vic::capi::require_non_null;
+using vic::capi::set_optional;
 using vic::capi::slot_of;
 using vic::capi::throw_invalid_argument;
-
-namespace {
-
-void set(double* out, double value) {
-  if (out != nullptr) *out = value;
-}
-
-}  // namespace
 
 extern "C" {
 
@@ -66,8 +57,7 @@ const char* vic_diagnosis_json(const vic_diagnosis* diagnosis) {
   const char* text = nullptr;
   const vic_status status = guard(slot_of(diagnosis), __func__, [&](const char* fn) {
     require_non_null(fn, diagnosis, "diagnosis");
-    std::call_once(diagnosis->json_once, [&] { diagnosis->json = vic::diagnosis_to_json(diagnosis->diagnosis).dump(2); });
-    text = diagnosis->json.c_str();
+    text = diagnosis->json.get([&] { return vic::diagnosis_to_json(diagnosis->diagnosis).dump(2); }).c_str();
   });
   return status == VIC_OK ? text : nullptr;
 }
@@ -109,11 +99,11 @@ vic_status vic_diagnosis_effect(const vic_diagnosis* diagnosis, size_t index, co
     require_index(fn, index, diagnosis->diagnosis.effects.size(), "index");
     const vic::EffectTest& t = diagnosis->diagnosis.effects[index];
     if (name != nullptr) *name = vic::effect_name(t.effect);
-    set(statistic, t.statistic);
-    if (dof != nullptr) *dof = t.dof;
-    set(p_value, t.p_value);
-    set(p_adjusted, t.p_adjusted);
-    if (significant != nullptr) *significant = t.significant ? 1 : 0;
+    set_optional(statistic, t.statistic);
+    set_optional(dof, t.dof);
+    set_optional(p_value, t.p_value);
+    set_optional(p_adjusted, t.p_adjusted);
+    set_optional(significant, t.significant ? 1 : 0);
   });
 }
 
@@ -142,10 +132,10 @@ vic_status vic_diagnosis_gain(const vic_diagnosis* diagnosis, double* validation
   return guard(slot_of(diagnosis), __func__, [&](const char* fn) {
     require_non_null(fn, diagnosis, "diagnosis");
     const vic::ModelGain& g = diagnosis->diagnosis.gain;
-    set(validation_cost_base, g.validation_cost_base);
-    set(validation_cost_extended, g.validation_cost_extended);
-    set(validation_rms_px_base, g.validation_rms_px_base);
-    set(validation_rms_px_extended, g.validation_rms_px_extended);
+    set_optional(validation_cost_base, g.validation_cost_base);
+    set_optional(validation_cost_extended, g.validation_cost_extended);
+    set_optional(validation_rms_px_base, g.validation_rms_px_base);
+    set_optional(validation_rms_px_extended, g.validation_rms_px_extended);
   });
 }
 

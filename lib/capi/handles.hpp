@@ -55,4 +55,25 @@ const ErrorSlot* slot_of(const Handle* handle) {
   return handle == nullptr ? nullptr : &handle->error;
 }
 
+// A handle's text (JSON, YAML) built on first use, once even from concurrent readers, and kept
+// until the handle is destroyed (vic.h: a returned string is valid that long).
+class LazyText {
+ public:
+  template <class Build>
+  const std::string& get(Build&& build) const {
+    std::call_once(once_, [&] { text_ = build(); });
+    return text_;
+  }
+
+ private:
+  mutable std::once_flag once_;
+  mutable std::string text_;
+};
+
+// A getter's optional out-parameter: written unless NULL.
+template <class T>
+void set_optional(T* out, const T& value) {
+  if (out != nullptr) *out = value;
+}
+
 }  // namespace vic::capi

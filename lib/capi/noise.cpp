@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -19,16 +18,14 @@ struct vic_noise_result {
   explicit vic_noise_result(vic::NoiseIdentification r) : result(std::move(r)) {}
   vic::NoiseIdentification result;
   vic::capi::ErrorSlot error;
-  // The JSON, built on first use by vic_noise_result_json (once, even from concurrent readers).
-  mutable std::once_flag json_once;
-  mutable std::string json;
-  mutable std::once_flag yaml_once;  // likewise the imu.yaml text
-  mutable std::string yaml;
+  vic::capi::LazyText json;  // vic_noise_result_json
+  vic::capi::LazyText yaml;  // the imu.yaml text
 };
 
 using vic::capi::guard;
 using vic::capi::require_index;
 using vic::capi::require_non_null;
+using vic::capi::set_optional;
 using vic::capi::slot_of;
 using vic::capi::throw_invalid_argument;
 
@@ -58,15 +55,9 @@ void identify(const std::vector<vic::ImuSample>& imu, const std::string& source,
 }
 
 const std::string& yaml_of(const vic_noise_result* result) {
-  std::call_once(result->yaml_once, [&] {
-    result->yaml = vic::imu_yaml_with_comments(
-        result->result.kalibr, vic::noise_identification_yaml_comments(result->result));
+  return result->yaml.get([&] {
+    return vic::imu_yaml_with_comments(result->result.kalibr, vic::noise_identification_yaml_comments(result->result));
   });
-  return result->yaml;
-}
-
-void set(double* out, double value) {
-  if (out != nullptr) *out = value;
 }
 
 void copy(double* out, const std::vector<double>& values) {
@@ -117,11 +108,11 @@ vic_status vic_noise_result_kalibr(const vic_noise_result* result, double* gyros
   return guard(slot_of(result), __func__, [&](const char* fn) {
     require_non_null(fn, result, "result");
     const vic::ImuNoise& k = result->result.kalibr;
-    set(gyroscope_noise_density, k.gyroscope_noise_density);
-    set(gyroscope_random_walk, k.gyroscope_random_walk);
-    set(accelerometer_noise_density, k.accelerometer_noise_density);
-    set(accelerometer_random_walk, k.accelerometer_random_walk);
-    set(update_rate, k.update_rate);
+    set_optional(gyroscope_noise_density, k.gyroscope_noise_density);
+    set_optional(gyroscope_random_walk, k.gyroscope_random_walk);
+    set_optional(accelerometer_noise_density, k.accelerometer_noise_density);
+    set_optional(accelerometer_random_walk, k.accelerometer_random_walk);
+    set_optional(update_rate, k.update_rate);
   });
 }
 
@@ -152,8 +143,8 @@ vic_status vic_noise_result_axis(const vic_noise_result* result, vic_noise_senso
         throw_invalid_argument(fn, "unknown parameter " + std::to_string(static_cast<int>(parameter)));
     }
     *value = v;
-    set(ci95_low, low);
-    set(ci95_high, high);
+    set_optional(ci95_low, low);
+    set_optional(ci95_high, high);
   });
 }
 
@@ -220,12 +211,13 @@ const char* vic_noise_result_json(const vic_noise_result* result) {
   const char* json = nullptr;
   (void)guard(slot_of(result), __func__, [&](const char* fn) {
     require_non_null(fn, result, "result");
-    std::call_once(result->json_once, [&] {
-      // A source path that is not UTF-8 is written with replacement characters.
-      result->json = vic::noise_identification_json(result->result)
-                         .dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-    });
-    json = result->json.c_str();
+    json = result->json
+               .get([&] {
+                 // A source path that is not UTF-8 is written with replacement characters.
+                 return vic::noise_identification_json(result->result)
+                     .dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+               })
+               .c_str();
   });
   return json;
 }

@@ -49,6 +49,29 @@ void require_capacity(const char* function, size_t capacity, size_t count, const
   }
 }
 
+// The validation statistics at `which` (vic.h "ekf-pem validation"), or null when the result has none.
+const vic::InnovationStatistics* validation_or_null(const vic::CalibrationResult& r, vic_validation_point which) {
+  const vic::InnovationStatistics* s = which == VIC_VALIDATION_ESTIMATE        ? &r.validation_innovations
+                                       : which == VIC_VALIDATION_INITIAL_GUESS ? &r.validation_innovations_initial
+                                                                               : nullptr;
+  return s != nullptr && s->count > 0 ? s : nullptr;
+}
+
+const vic::InnovationStatistics& validation_of(const char* function, const vic_result* result,
+                                               vic_validation_point which) {
+  const vic::CalibrationResult& r = result_of(function, result);
+  if (which != VIC_VALIDATION_ESTIMATE && which != VIC_VALIDATION_INITIAL_GUESS) {
+    throw_invalid_argument(function, "unknown vic_validation_point " + std::to_string(static_cast<int>(which)));
+  }
+  const vic::InnovationStatistics* s = validation_or_null(r, which);
+  if (s == nullptr) {
+    throw_invalid_argument(function, "the result has no validation statistics " +
+                                         std::string(which == VIC_VALIDATION_ESTIMATE ? "" : "at the initial guess ") +
+                                         "(backend " + r.backend + "; ekf-pem results have them)");
+  }
+  return *s;
+}
+
 }  // namespace
 
 extern "C" {
@@ -331,6 +354,47 @@ vic_status vic_result_R_W_T(const vic_result* result, double R_W_T[9]) {
   return guard(slot_of(result), __func__, [&](const char* fn) {
     require_non_null(fn, R_W_T, "R_W_T");
     copy_row_major(details_of(fn, result).R_W_T, R_W_T);
+  });
+}
+
+int vic_result_has_validation(const vic_result* result, vic_validation_point which) {
+  int has = 0;
+  (void)guard(slot_of(result), __func__,
+              [&](const char* fn) { has = validation_or_null(result_of(fn, result), which) != nullptr ? 1 : 0; });
+  return has;
+}
+
+vic_status vic_result_validation(const vic_result* result, vic_validation_point which, int* frames, int* count,
+                                 double* mean, double* variance, double* ljung_box_q, int* ljung_box_lags,
+                                 double* ljung_box_p) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::InnovationStatistics& s = validation_of(fn, result, which);
+    if (frames != nullptr) *frames = s.frames;
+    if (count != nullptr) *count = s.count;
+    if (mean != nullptr) *mean = s.mean;
+    if (variance != nullptr) *variance = s.variance;
+    if (ljung_box_q != nullptr) *ljung_box_q = s.whiteness_q;
+    if (ljung_box_lags != nullptr) *ljung_box_lags = s.whiteness_lags;
+    if (ljung_box_p != nullptr) *ljung_box_p = s.whiteness_p;
+  });
+}
+
+vic_status vic_result_validation_histogram(const vic_result* result, vic_validation_point which, size_t capacity,
+                                           double* edges, int64_t* counts, double* expected, size_t* bins) {
+  return guard(slot_of(result), __func__, [&](const char* fn) {
+    const vic::InnovationStatistics& s = validation_of(fn, result, which);
+    const size_t n = s.histogram_counts.size();
+    if (edges != nullptr || counts != nullptr || expected != nullptr) {
+      require_capacity(fn, capacity, n, "histogram bins");
+      for (size_t b = 0; b < n; ++b) {
+        if (counts != nullptr) counts[b] = s.histogram_counts[b];
+        if (expected != nullptr) expected[b] = s.histogram_expected[b];
+      }
+      if (edges != nullptr) {
+        for (size_t b = 0; b <= n; ++b) edges[b] = s.histogram_edges[b];
+      }
+    }
+    if (bins != nullptr) *bins = n;
   });
 }
 

@@ -18,7 +18,7 @@ struct DiagnosisOptions {
   double estimation_fraction = 0.7;  // share of the frames' time span fitted; the rest validates
   int max_effects = 4;               // forward selection stops after this many
   int verbose = 0;                   // 1: progress on stderr
-  int simulation_replicas = 4;       // replicas of the base fit simulated (diagnose/simulated_comparison.hpp); 0: none
+  int simulation_replicas = 8;       // replicas of the base fit simulated (diagnose/simulated_comparison.hpp); 0: none
 };
 
 // One step of the forward selection: the tests against `model`, ranked, and the effect added.
@@ -40,6 +40,8 @@ struct ModelGain {
   double inertial_variance_base = 0.0;     // mean squared whitened inertial residual (per row)
   double inertial_variance_extended = 0.0;
   int validation_frames = 0;
+  double validation_neg2_log_likelihood_base = 0.0;  // Laplace, states integrated out (diagnose/model_gain.hpp)
+  double validation_neg2_log_likelihood_extended = 0.0;
   // The extended fit's extrinsics against the base fit's (estimation part): d in
   // R_ext = R_base Exp(d), and p_imu_cam's change, with the extended fit's 1-sigma.
   Eigen::Vector3d rotation_change_rad = Eigen::Vector3d::Zero();

@@ -98,6 +98,7 @@ CalibrationOptions model_options(const DiagnosisModel& model, double pixel_sigma
     o.imu_noise_scale = model.imu_noise_scale;
     o.bias_walk_scale = model.imu_noise_scale;
   }
+  if (model.has(Effect::kBiasInstability)) o.bias_walk_scale *= model.bias_walk_scale;
   if (model.has(Effect::kOutliers)) o.robust_loss = CalibrationOptions::RobustLoss::kHuber;
   if (start != nullptr && !start->cameras.empty()) {
     o.initial_T_cam_imu = start->cameras[0].T_cam_imu;

@@ -13,16 +13,11 @@
 //   camera_intrinsics   score test of group camera_intrinsics  + group camera_intrinsics
 //   imu_noise_scale     white-noise level of the raw samples   densities and walks x the estimate
 //                       (diagnose/imu_noise_level.hpp)
-//   bias_instability    not tested yet (see below)
+//   bias_instability    marginal-likelihood ratio of the bias  random-walk densities x the estimate
+//                       walk's scale (diagnose/bias_walk_test.hpp)
 //   outliers            corners beyond 10 sigma of a camera-only robust (Huber) corner loss
 //                       pose fit, against the Gaussian
 //                       expectation (diagnose/noise_tests.hpp)
-//
-// bias_instability has a name but no test: the profile likelihood
-// over the frame states underrates a walk (Neyman-Scott), and a segment-wise bias test needs the
-// variance of a segment's bias estimate, which the estimator does not report; with the white-noise
-// term alone that test rejected clean data. Until the estimator gives one of them (the marginal
-// likelihood's log-determinant, or the bias states' covariance), it is left out of the selection.
 #pragma once
 
 #include <optional>
@@ -62,6 +57,7 @@ struct DiagnosisModel {
   bool base_timeshift = false;
   std::vector<Effect> added;        // in the order added
   double imu_noise_scale = 1.0;     // with kImuNoiseScale: densities and walks x this
+  double bias_walk_scale = 1.0;     // with kBiasInstability: walks x this (too)
 
   bool has(Effect e) const;
   // The parameter groups the model estimates beyond extrinsics and gravity.

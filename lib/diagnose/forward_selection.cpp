@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "diagnose/bias_walk_test.hpp"
 #include "diagnose/model_fit.hpp"
 #include "diagnose/noise_tests.hpp"
 #include "diagnose/score_tests.hpp"
@@ -13,6 +14,7 @@ std::vector<EffectTest> test_effects(const Dataset& dataset, const DiagnosisMode
                                      const ImuNoiseLevel& noise_level, double alpha) {
   std::vector<EffectTest> tests = parametric_effect_tests(fit, model);
   if (!model.has(Effect::kImuNoiseScale)) tests.push_back(imu_noise_scale_test(noise_level, 1.0));
+  if (!model.has(Effect::kBiasInstability)) tests.push_back(bias_instability_test(dataset, model, fit));
   if (!model.has(Effect::kOutliers)) tests.push_back(outlier_test(*fit.cameras[0].camera, dataset.cameras[0].frames, fit.pixel_sigma_px));
   rank_and_correct(&tests, alpha);
   return tests;
@@ -39,6 +41,7 @@ SelectionOutcome forward_select(const Dataset& dataset, const DiagnosisModel& ba
     DiagnosisModel next = out.model;
     next.added.push_back(chosen.effect);
     if (chosen.effect == Effect::kImuNoiseScale) next.imu_noise_scale = chosen.estimate(0);
+    if (chosen.effect == Effect::kBiasInstability) next.bias_walk_scale = chosen.estimate(0);
     if (options.verbose) {
       std::fprintf(stderr, "diagnose: %s: adding %s (statistic %.4g, dof %d, p %.3g)\n", step.model.c_str(),
                    effect_name(chosen.effect), chosen.statistic, chosen.dof, chosen.p_value);

@@ -1,5 +1,7 @@
 #include "diagnose/model_gain.hpp"
 
+#include <cmath>
+
 #include "diagnose/model_fit.hpp"
 #include "estimate/calibrate.hpp"
 #include "math/so3.hpp"
@@ -12,6 +14,7 @@ struct ValidationFit {
   double rms_px = 0.0;
   double visual_variance = 0.0;
   double inertial_variance = 0.0;
+  double neg2_log_likelihood = 0.0;
   int frames = 0;
 };
 
@@ -30,6 +33,10 @@ ValidationFit validate(const Dataset& validation, const DiagnosisModel& model, c
   out.inertial_variance =
       inertial_rows > 0 ? (c.gyro_white + c.accel_white + c.gyro_bias_walk + c.accel_bias_walk) / inertial_rows : 0.0;
   out.frames = v.frames_used;
+  const double cost = c.visual_robust + c.gyro_white + c.accel_white + c.gyro_bias_walk + c.accel_bias_walk;
+  out.neg2_log_likelihood = cost + v.log_det_information + 2.0 * c.visual_rows * std::log(v.pixel_sigma_px) +
+                            2.0 * (c.gyro_white_rows + c.accel_white_rows) * std::log(o.imu_noise_scale) +
+                            2.0 * (c.gyro_bias_walk_rows + c.accel_bias_walk_rows) * std::log(o.bias_walk_scale);
   return out;
 }
 
@@ -49,6 +56,8 @@ ModelGain measure_gain(const Dataset& validation, const DiagnosisModel& base, co
   g.inertial_variance_base = b.inertial_variance;
   g.inertial_variance_extended = e.inertial_variance;
   g.validation_frames = e.frames;
+  g.validation_neg2_log_likelihood_base = b.neg2_log_likelihood;
+  g.validation_neg2_log_likelihood_extended = e.neg2_log_likelihood;
   const Eigen::Matrix4d& Tb = base_fit.cameras[0].T_cam_imu;
   const Eigen::Matrix4d& Te = extended_fit.cameras[0].T_cam_imu;
   const Eigen::Matrix3d Rb = Tb.topLeftCorner<3, 3>(), Re = Te.topLeftCorner<3, 3>();

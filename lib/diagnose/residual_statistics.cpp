@@ -30,6 +30,7 @@ double correlation(const std::vector<double>& x, const std::vector<double>& y) {
 // Ljung & Box 1978: Q(m) = N (N + 2) sum_{l=1..m} r_l^2 / (N - l), r_l the lag-l autocorrelation.
 double ljung_box(const std::vector<double>& s, int m) {
   const int N = static_cast<int>(s.size());
+  if (N < 2) return 0.0;
   double mean = 0.0;
   for (double x : s) mean += x;
   mean /= N;
@@ -57,15 +58,29 @@ const ImuSample& nearest_sample(const std::vector<ImuSample>& imu, int64_t t_ns)
 }  // namespace
 
 std::vector<std::pair<std::string, double>> scalar_statistics(const ResidualStatistics& s) {
-  return {{"chi2_per_frame_mean", s.chi2_per_frame_mean},
-          {"chi2_per_frame_std", s.chi2_per_frame_std},
-          {"ljung_box_q_lag1", s.ljung_box_q[0]},
-          {"ljung_box_q_lag5", s.ljung_box_q[1]},
-          {"ljung_box_q_lag10", s.ljung_box_q[2]},
-          {"corr_angular_rate", s.corr_angular_rate},
-          {"corr_specific_force", s.corr_specific_force},
-          {"corr_image_row", s.corr_image_row},
-          {"region_bias_chi2", s.region_bias_chi2}};
+  std::vector<std::pair<std::string, double>> out = {
+      {"chi2_per_frame_mean", s.chi2_per_frame_mean},
+      {"chi2_per_frame_std", s.chi2_per_frame_std},
+      {"ljung_box_q_lag1", s.ljung_box_q[0]},
+      {"ljung_box_q_lag5", s.ljung_box_q[1]},
+      {"ljung_box_q_lag10", s.ljung_box_q[2]},
+      {"corr_angular_rate", s.corr_angular_rate},
+      {"corr_specific_force", s.corr_specific_force},
+      {"corr_image_row", s.corr_image_row},
+      {"region_bias_chi2", s.region_bias_chi2},
+      {"imu_gyro_chi2", s.imu_gyro_chi2},
+      {"imu_accel_chi2", s.imu_accel_chi2},
+      {"imu_gyro_walk_chi2", s.imu_gyro_walk_chi2},
+      {"imu_accel_walk_chi2", s.imu_accel_walk_chi2},
+      {"imu_gyro_ljung_box_q_lag5", s.imu_gyro_ljung_box_q},
+      {"imu_accel_ljung_box_q_lag5", s.imu_accel_ljung_box_q}};
+  for (int a = 0; a < kSpectrumAxes; ++a) {
+    for (int b = 0; b < kSpectrumBands; ++b) {
+      out.emplace_back(std::string("band_power_") + kSpectrumAxisNames[a] + "_" + kSpectrumBandNames[b],
+                       s.band_power[a][b]);
+    }
+  }
+  return out;
 }
 
 ResidualStatistics residual_statistics(const Dataset& dataset, const CalibrationResult& fit) {
@@ -141,6 +156,36 @@ ResidualStatistics residual_statistics(const Dataset& dataset, const Calibration
       out.region_bias_chi2 += (sum_du(i, j) * sum_du(i, j) + sum_dv(i, j) * sum_dv(i, j)) / nc;
     }
   }
+
+  // The inertial residuals per interval.
+  const std::vector<ImuIntervalResidual>& imu = d.imu_intervals;
+  out.imu_intervals = static_cast<int>(imu.size());
+  std::array<std::vector<double>, 6> rows;  // gyro x, y, z, velocity x, y, z
+  for (std::vector<double>& r : rows) r.reserve(imu.size());
+  for (const ImuIntervalResidual& r : imu) {
+    out.imu_gyro_chi2 += r.gyro_white.squaredNorm() / 3.0;
+    out.imu_accel_chi2 += r.accel_white.squaredNorm() / 6.0;
+    out.imu_gyro_walk_chi2 += r.gyro_bias_walk.squaredNorm() / 3.0;
+    out.imu_accel_walk_chi2 += r.accel_bias_walk.squaredNorm() / 3.0;
+    for (int i = 0; i < 3; ++i) {
+      rows[i].push_back(r.gyro_white(i));
+      rows[3 + i].push_back(r.accel_white(3 + i));
+    }
+  }
+  if (!imu.empty()) {
+    const double n_int = static_cast<double>(imu.size());
+    out.imu_gyro_chi2 /= n_int;
+    out.imu_accel_chi2 /= n_int;
+    out.imu_gyro_walk_chi2 /= n_int;
+    out.imu_accel_walk_chi2 /= n_int;
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.imu_gyro_ljung_box_q += ljung_box(rows[i], kImuLjungBoxLag);
+    out.imu_accel_ljung_box_q += ljung_box(rows[3 + i], kImuLjungBoxLag);
+  }
+  out.band_power[0] = relative_band_powers(s_u);
+  out.band_power[1] = relative_band_powers(s_v);
+  for (int i = 0; i < 6; ++i) out.band_power[2 + i] = relative_band_powers(rows[i]);
   return out;
 }
 

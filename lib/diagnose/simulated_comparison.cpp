@@ -52,7 +52,8 @@ double student_t_two_sided_p(double t, int dof) {
   return std::clamp(1.0 - a, 0.0, 1.0);
 }
 
-Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, double noise_scale, uint64_t seed) {
+Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, double noise_scale, double walk_scale,
+                          uint64_t seed) {
   if (!fit.details || fit.details->frames.size() < 2 || fit.cameras.empty() || !dataset.has_imu_noise) {
     throw Error(VIC_ERROR_INVALID_ARGUMENT, "simulate_from_fit: the fit holds no residual details or no noise model");
   }
@@ -88,7 +89,13 @@ Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, 
   const double rate_hz = 1e9 / static_cast<double>(dts[dts.size() / 2]);
   const double sigma_g = dataset.imu_noise.gyroscope_noise_density * noise_scale * std::sqrt(rate_hz);
   const double sigma_a = dataset.imu_noise.accelerometer_noise_density * noise_scale * std::sqrt(rate_hz);
+  const double walk_g = dataset.imu_noise.gyroscope_random_walk * walk_scale;
+  const double walk_a = dataset.imu_noise.accelerometer_random_walk * walk_scale;
   RandomStream gyro_noise(seed, SimStream::kGyroNoise), accel_noise(seed, SimStream::kAccelNoise);
+  RandomStream gyro_walk(seed, SimStream::kGyroBiasWalk), accel_walk(seed, SimStream::kAccelBiasWalk);
+  Eigen::Vector3d b_g = x.front().b_g, b_a = x.front().b_a;
+  double t_prev = 0.0;
+  bool first = true;
   RandomStream pixel_noise(seed, SimStream::kPixelNoise);
 
   Dataset out = dataset;
@@ -98,6 +105,13 @@ Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, 
   for (const ImuSample& m : dataset.imu) {
     const double ti = static_cast<double>(m.t_ns - t_ref) * 1e-9;
     if (ti < t[0] - h_first || ti > t[F - 1] + h_last) continue;  // beyond one interval of the states
+    if (!first) {  // Nikolic 2016 eq. 9 (tau = infinity)
+      const double sqrt_dt = std::sqrt(ti - t_prev);
+      b_g += walk_g * sqrt_dt * Eigen::Vector3d(gyro_walk.normal(), gyro_walk.normal(), gyro_walk.normal());
+      b_a += walk_a * sqrt_dt * Eigen::Vector3d(accel_walk.normal(), accel_walk.normal(), accel_walk.normal());
+    }
+    first = false;
+    t_prev = ti;
     const int k = std::clamp(static_cast<int>(std::upper_bound(t.begin(), t.end(), ti) - t.begin()) - 1, 0, F - 2);
     const double s = ti - t[k];
     const Eigen::Vector3d phi_s = rot[k].value(s);
@@ -106,9 +120,9 @@ Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, 
     const Eigen::Vector3d a_B = R_W_B.transpose() * (pos[k].accel(s) - g_W);
     ImuSample sample;
     sample.t_ns = m.t_ns;
-    sample.gyro = fit.imu.gyro(w_B, a_B, x[k].b_g) +
+    sample.gyro = fit.imu.gyro(w_B, a_B, b_g) +
                   sigma_g * Eigen::Vector3d(gyro_noise.normal(), gyro_noise.normal(), gyro_noise.normal());
-    sample.accel = fit.imu.accel(a_B, x[k].b_a) +
+    sample.accel = fit.imu.accel(a_B, b_a) +
                    sigma_a * Eigen::Vector3d(accel_noise.normal(), accel_noise.normal(), accel_noise.normal());
     out.imu.push_back(sample);
   }
@@ -145,11 +159,12 @@ SimulationComparison compare_with_simulation(const Dataset& dataset, const Diagn
   out.replicas = replicas;
   out.family_alpha = family_alpha;
   out.measured = residual_statistics(dataset, fit);
-  const double noise_scale = model.has(Effect::kImuNoiseScale) ? model.imu_noise_scale : 1.0;
+  const CalibrationOptions o = model_options(model, fit.pixel_sigma_px, nullptr);
   ModelFitRequest request;
   request.residual_details = true;
   for (int r = 0; r < replicas; ++r) {
-    const Dataset replica = simulate_from_fit(dataset, fit, noise_scale, seed + static_cast<uint64_t>(r));
+    const Dataset replica =
+        simulate_from_fit(dataset, fit, o.imu_noise_scale, o.bias_walk_scale, seed + static_cast<uint64_t>(r));
     out.simulated.push_back(residual_statistics(replica, fit_model(replica, model, request)));
   }
 

@@ -11,9 +11,10 @@
 //               replica passes through the fitted states exactly;
 //   IMU         at each measured stamp: w_B = Jr(phi) phi', a_B = R_W_B^T (p_W_B'' - g_W),
 //               g_W = R_W_T g_T, gyro = S_g w_B + T_g a_B + b_g + n_g, accel = S_a a_B + b_a + n_a
-//               (Nikolic 2016 eq. 10, the fitted intrinsics, the biases of the interval's first
-//               state), n white with the model's stated density x sqrt(rate). The bias random walk is
-//               not drawn: the fitted biases stand for it;
+//               (Nikolic 2016 eq. 10, the fitted intrinsics), n white with the model's density x
+//               sqrt(rate), and the biases a random walk drawn from the first state's fitted biases,
+//               b_i+1 = b_i + sigma_b sqrt(t_i+1 - t_i) n (Nikolic 2016 eq. 9), sigma_b the model's
+//               random-walk density (imu.yaml's x the model's walk scale);
 //   corners     each kept corner's prediction by the fit (measured + sigma_px e) plus N(0, sigma_px^2).
 // The base model is then fitted to each replica as to the measured data, and each statistic of
 // the measured fit is compared with the replicas': z = (x - mean) / (sd sqrt(1 + 1/R)), which for
@@ -59,8 +60,10 @@ struct SimulationComparison {
 double student_t_two_sided_p(double t, int dof);
 
 // One replica of `dataset` (the data `fit` was fitted to) simulated from the fit (see above);
-// noise_scale multiplies the stated IMU densities (the model's imu_noise_scale).
-Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, double noise_scale, uint64_t seed);
+// noise_scale multiplies the stated white-noise densities, walk_scale the stated random walks (the
+// model's CalibrationOptions::imu_noise_scale and bias_walk_scale).
+Dataset simulate_from_fit(const Dataset& dataset, const CalibrationResult& fit, double noise_scale, double walk_scale,
+                          uint64_t seed);
 
 // `fit`: the base model's fit to `dataset` with residual details. replicas >= 2. Throws what
 // vic::calibrate throws for a replica's fit and VIC_ERROR_INVALID_ARGUMENT for bad arguments.

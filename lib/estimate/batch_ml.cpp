@@ -409,10 +409,18 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
       continue;
     }
     if (lambda == 0.0 && step.predicted_decrease < kFinalStepDecrease) {
-      // A step far below one sigma: taken without a new linearisation (the covariance and the
-      // residual statistics below are those of the point it starts from).
-      if (step.predicted_decrease >= kConvergedDecrease) problem.apply(step, &est);
+      // A step below one sigma: the last one. Unless negligible it is taken and linearised once
+      // more, so that the covariance and every residual statistic below are those of the returned
+      // estimate (which stays at the step's start if, against the prediction, the cost rose).
       converged = true;
+      if (step.predicted_decrease < kConvergedDecrease) break;
+      BatchEstimate last = est;
+      problem.apply(step, &last);
+      if (linearize(last, &lin[1 - cur]) && lin[1 - cur].cost <= lin[cur].cost) {
+        est = std::move(last);
+        cur = 1 - cur;
+        lin_id[cur] = next_id++;
+      }
       break;
     }
     BatchEstimate trial = est;
@@ -529,6 +537,9 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
     result.imu_residuals.normalized_cost = fin.inertial_cost / fin.inertial_rows;
   }
   result.cost_parts = fin.parts;
+  if (!solver.log_determinant(fin.eq, &result.log_det_information)) {
+    throw Error(VIC_ERROR_NOT_OBSERVABLE, "batch-ml: the information matrix is singular at the estimate");
+  }
 
   // Score tests and residual details: one more linearisation, at the final estimate, of the model
   // with every group free (for the details alone, of the fitted model).

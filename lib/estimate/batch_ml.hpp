@@ -13,8 +13,9 @@
 //  4. Gauss-Newton on the sparse problem (batch_problem.hpp, batch_system.hpp) with a
 //     Levenberg-Marquardt safeguard (Nielsen's damping update), re-linearised (and the IMU
 //     re-integrated) only at trial estimates, until the predicted decrease of the cost is below
-//     kFinalStepDecrease: that last step (its Mahalanobis length below one sigma) is taken without
-//     a new linearisation, the covariance and residual statistics are those of its start point.
+//     kFinalStepDecrease: that last step (its Mahalanobis length below one sigma) is taken and
+//     linearised once more, so the covariance and every residual statistic are those of the
+//     returned estimate.
 //  5. The parameters' marginal covariance from the Schur complement, and the observability check
 //     (observability.hpp) at the initial and the final estimate: an estimated group that the data
 //     do not determine is vic::Error(VIC_ERROR_NOT_OBSERVABLE) naming it and the missing motion.

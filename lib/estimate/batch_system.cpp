@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cholmod.h>
+#include <cmath>
 
 namespace vic {
 
@@ -270,6 +271,28 @@ bool BatchSolver::schur_complement(const BatchNormalEquations& eq, Eigen::Matrix
 
 bool BatchSolver::reduce(const BatchNormalEquations& eq, Eigen::MatrixXd* schur, Eigen::VectorXd* rhs) {
   return eliminate(eq, 0.0, true, schur, rhs);
+}
+
+bool BatchSolver::log_determinant(const BatchNormalEquations& eq, double* log_det) {
+  Eigen::MatrixXd S;
+  Eigen::VectorXd unused;
+  if (!eliminate(eq, 0.0, false, &S, &unused)) return false;
+  double sum = 0.0;  // ln det A_xx = 2 sum ln diag(L)
+  if (method_ == BatchSolverMethod::kCholmod) {
+    const cholmod_factor* L = cholmod_->L;  // simplicial LL^T: each column's diagonal entry first
+    const int* p = static_cast<const int*>(L->p);
+    const double* x = static_cast<const double*>(L->x);
+    for (size_t j = 0; j < L->n; ++j) sum += 2.0 * std::log(x[p[j]]);
+  } else {
+    for (const Eigen::LLT<Matrix15d>& L : elimination_->L) sum += 2.0 * L.matrixLLT().diagonal().array().log().sum();
+  }
+  if (eq.num_params > 0) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    sum += 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+  }
+  *log_det = sum;
+  return std::isfinite(sum);
 }
 
 }  // namespace vic

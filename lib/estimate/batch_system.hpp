@@ -75,6 +75,10 @@ class BatchSolver {
   // S and the reduced right-hand side s = b_p - B^T A_xx^-1 b_x of the undamped system (the score
   // tests' gradient and information). Returns false if the state block is not positive definite.
   bool reduce(const BatchNormalEquations& eq, Eigen::MatrixXd* schur, Eigen::VectorXd* rhs);
+  // ln det A of the undamped system (frame states and parameters): ln det A_xx + ln det S, A_xx's
+  // from its Cholesky pivots (block elimination: the sum of ln det D~_k). For Laplace approximations
+  // of the marginal likelihood. Returns false if A is not positive definite.
+  bool log_determinant(const BatchNormalEquations& eq, double* log_det);
 
  private:
   struct Cholmod;

@@ -102,11 +102,33 @@ EkfState EkfPredictor::initial_state(const EkfTheta& theta) const {
   return x;
 }
 
-namespace {
+void ekf_lower_entry(int i, int* r, int* c) {
+  static const int rows[6] = {0, 1, 1, 2, 2, 2}, cols[6] = {0, 0, 1, 0, 1, 2};
+  *r = rows[i];
+  *c = cols[i];
+}
 
-// Hol 2010 eq. 22b, P' = F P F^T + Q, in 3x3 blocks (p, v, theta) for the F of ekf_time_step:
-// F = [I hI (h/2) B; 0 I B; 0 0 I] with B = F's (v, theta) block (the generic 9x9 product is 4x slower).
-void propagate_covariance(const Matrix9d& F, const Matrix9d& Q, Matrix9d* P) {
+EkfTheta ekf_apply_step(const EkfTheta& th, const EkfLayout& L, const Eigen::VectorXd& d) {
+  EkfTheta out = th;
+  if (L.rotation >= 0) out.R_C_B = th.R_C_B * Exp(d.segment<3>(L.rotation));
+  if (L.translation >= 0) out.p_B_C += d.segment<3>(L.translation);
+  if (L.gyro_bias >= 0) out.b_g += d.segment<3>(L.gyro_bias);
+  if (L.accel_bias >= 0) out.b_a += d.segment<3>(L.accel_bias);
+  if (L.gravity >= 0) out.g_T += d.segment<3>(L.gravity);
+  if (L.timeshift >= 0) out.timeshift += d(L.timeshift);
+  for (int i = 0; L.S_g >= 0 && i < 6; ++i) {
+    int r, c;
+    ekf_lower_entry(i, &r, &c);
+    out.imu.S_g(r, c) += d(L.S_g + i);
+  }
+  for (int i = 0; L.T_g >= 0 && i < 9; ++i) out.imu.T_g(i / 3, i % 3) += d(L.T_g + i);
+  for (int i = 0; L.S_a >= 0 && i < 9; ++i) out.imu.S_a(i / 3, i % 3) += d(L.S_a + i);
+  return out;
+}
+
+// In 3x3 blocks (p, v, theta): F = [I hI (h/2) B; 0 I B; 0 0 I] with B = F's (v, theta) block (the
+// generic 9x9 product is 4x slower).
+void ekf_propagate_covariance(const Matrix9d& F, const Matrix9d& Q, Matrix9d* P) {
   const double h = F(0, 3);
   const Eigen::Matrix3d B = F.block<3, 3>(3, 6);
   Matrix9d Y;  // F P
@@ -120,8 +142,6 @@ void propagate_covariance(const Matrix9d& F, const Matrix9d& Q, Matrix9d* P) {
   P->rightCols<3>() = Y.rightCols<3>();
   *P += Q;
 }
-
-}  // namespace
 
 void EkfPredictor::propagate(const EkfTheta& theta, double t_a, double t_b, int* segment, EkfState* x,
                              Matrix9d* P) const {
@@ -138,13 +158,13 @@ void EkfPredictor::propagate(const EkfTheta& theta, double t_a, double t_b, int*
     const Eigen::Vector3d u_w = gyro_[j] + alpha * (gyro_[j + 1] - gyro_[j]);
     const Eigen::Vector3d u_a = accel_[j] + alpha * (accel_[j + 1] - accel_[j]);
     ekf_time_step(theta, u_w, u_a, b - a, q_g_, q_a_, x, &F, &Q);
-    propagate_covariance(F, Q, P);
+    ekf_propagate_covariance(F, Q, P);
     a = b;
   }
   *segment = j;
 }
 
-bool EkfPredictor::run(const EkfTheta& theta, int frame_end, double* eps, EkfRunInfo* info) const {
+bool EkfPredictor::run(const EkfTheta& theta, int frame_end, double* eps, EkfRunInfo* info, double* log_s) const {
   EkfState x = initial_state(theta);
   Vector9d p0;
   p0 << Eigen::Vector3d::Constant(kInitSigmaPosition * kInitSigmaPosition),
@@ -169,6 +189,7 @@ bool EkfPredictor::run(const EkfTheta& theta, int frame_end, double* eps, EkfRun
     double* e_out = eps + row_offset_[k];
     for (const Observation& o : f.observations) {
       if (!ekf_predict_corner(camera_, x, theta.R_C_B, theta.p_B_C, o.p_T, &uv, &H)) {
+        if (log_s) log_s[e_out - eps] = log_s[e_out - eps + 1] = 0.0;
         e_out[0] = e_out[1] = 0.0;
         e_out += 2;
         ++local.rejected_corners;
@@ -183,6 +204,7 @@ bool EkfPredictor::run(const EkfTheta& theta, int frame_end, double* eps, EkfRun
         const Vector9d Ph = P.leftCols<3>() * h_p + P.rightCols<3>() * h_th;
         const double s = h_p.dot(Ph.head<3>()) + h_th.dot(Ph.tail<3>()) + r;  // Hol 2010 eq. 23c, one row
         if (!(s > 0.0)) return false;
+        if (log_s) log_s[e_out - eps] = std::log(s);
         *e_out++ = e / std::sqrt(s);  // Hol 2010 eq. 29: a row of L^-1 eps_t
         dx += Ph * (e / s);                  // eq. 23a, d
         P.noalias() -= Ph * (Ph.transpose() / s);  // eq. 23b

@@ -75,6 +75,24 @@ struct EkfTheta {
   ImuIntrinsics imu;
 };
 
+// Where each estimated group of theta sits in a perturbation d (-1: not estimated), and how d moves
+// theta (ekf_apply_step): R_C_B Exp(d), and p_B_C, b_g, b_a, g_T, the time shift, S_g's lower
+// triangle (row by row: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2)), T_g and S_a (row-major) plus d.
+struct EkfLayout {
+  int rotation = -1, translation = -1, gyro_bias = -1, accel_bias = -1, gravity = -1, timeshift = -1;
+  int S_g = -1, T_g = -1, S_a = -1;  // 6, 9, 9 entries
+  int dim = 0;
+  int add(int n) {
+    const int o = dim;
+    dim += n;
+    return o;
+  }
+};
+
+// The (row, col) of S_g's lower-triangle entry i.
+void ekf_lower_entry(int i, int* r, int* c);
+EkfTheta ekf_apply_step(const EkfTheta& theta, const EkfLayout& L, const Eigen::VectorXd& d);
+
 // Hol 2010 eq. 14 and 18: the pixel of target point p_T from state x, and H = d uv / d dx (2 x 9,
 // its velocity block zero). Returns false when p_C lies outside the camera model's domain.
 bool ekf_predict_corner(const CameraModel& camera, const EkfState& x, const Eigen::Matrix3d& R_C_B,
@@ -84,6 +102,9 @@ bool ekf_predict_corner(const CameraModel& camera, const EkfState& x, const Eige
 // One step of the time update (the equations above), F and Q included; F and Q may be null.
 void ekf_time_step(const EkfTheta& theta, const Eigen::Vector3d& u_w, const Eigen::Vector3d& u_a, double h,
                    double q_g, double q_a, EkfState* x, Matrix9d* F, Matrix9d* Q);
+
+// Hol 2010 eq. 22b, P' = F P F^T + Q, for the F of ekf_time_step (its block structure used).
+void ekf_propagate_covariance(const Matrix9d& F, const Matrix9d& Q, Matrix9d* P);
 
 // A frame for the filter: its stamp and corners, and its camera-only pose (for the initial state).
 struct EkfFrame {
@@ -115,7 +136,15 @@ class EkfPredictor {
   // Runs the filter with theta over frames [0, frame_end) and writes their normalised innovations
   // (eq. 29) to eps[0, row_offset(frame_end)). Returns false when a frame instant leaves the IMU's
   // span or the filter breaks down (a non-positive innovation variance).
-  bool run(const EkfTheta& theta, int frame_end, double* eps, EkfRunInfo* info = nullptr) const;
+  // log_s, when not null, receives ln s_i (s_i: row i's innovation variance, px^2) in eps's layout.
+  bool run(const EkfTheta& theta, int frame_end, double* eps, EkfRunInfo* info = nullptr,
+           double* log_s = nullptr) const;
+
+  // run() with the Jacobian J = D_theta eps (row_offset(frame_end) x L.dim) by sensitivity
+  // propagation (estimate/ekf_sensitivity.cpp): the filter recursion differentiated alongside the
+  // filter. eps equals run()'s bit for bit.
+  bool run_sensitivity(const EkfTheta& theta, const EkfLayout& L, int frame_end, double* eps, Eigen::MatrixXd* J,
+                       EkfRunInfo* info = nullptr) const;
 
   // The initial state of a run with theta (see the header comment).
   EkfState initial_state(const EkfTheta& theta) const;

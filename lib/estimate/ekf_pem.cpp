@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,43 +29,6 @@ constexpr double kMinPixelSigma = 1e-3;
 constexpr double kMinLambda = 1e-9, kMaxLambda = 1e10;
 
 std::string join_path(const std::string& root, const std::string& rel) { return root.empty() ? std::string() : root + "/" + rel; }
-
-// Where each estimated group sits in the parameter perturbation (-1: not estimated).
-struct EkfLayout {
-  int rotation = -1, translation = -1, gyro_bias = -1, accel_bias = -1, gravity = -1, timeshift = -1;
-  int S_g = -1, T_g = -1, S_a = -1;  // 6 (lower triangle, row by row), 9, 9 (row-major)
-  int dim = 0;
-  int add(int n) {
-    const int o = dim;
-    dim += n;
-    return o;
-  }
-};
-
-// The (row, col) of S_g's lower-triangle entry i: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2).
-void lower_entry(int i, int* r, int* c) {
-  static const int rows[6] = {0, 1, 1, 2, 2, 2}, cols[6] = {0, 0, 1, 0, 1, 2};
-  *r = rows[i];
-  *c = cols[i];
-}
-
-EkfTheta apply_step(const EkfTheta& th, const EkfLayout& L, const Eigen::VectorXd& d) {
-  EkfTheta out = th;
-  if (L.rotation >= 0) out.R_C_B = th.R_C_B * Exp(d.segment<3>(L.rotation));
-  if (L.translation >= 0) out.p_B_C += d.segment<3>(L.translation);
-  if (L.gyro_bias >= 0) out.b_g += d.segment<3>(L.gyro_bias);
-  if (L.accel_bias >= 0) out.b_a += d.segment<3>(L.accel_bias);
-  if (L.gravity >= 0) out.g_T += d.segment<3>(L.gravity);
-  if (L.timeshift >= 0) out.timeshift += d(L.timeshift);
-  for (int i = 0; L.S_g >= 0 && i < 6; ++i) {
-    int r, c;
-    lower_entry(i, &r, &c);
-    out.imu.S_g(r, c) += d(L.S_g + i);
-  }
-  for (int i = 0; L.T_g >= 0 && i < 9; ++i) out.imu.T_g(i / 3, i % 3) += d(L.T_g + i);
-  for (int i = 0; L.S_a >= 0 && i < 9; ++i) out.imu.S_a(i / 3, i % 3) += d(L.S_a + i);
-  return out;
-}
 
 // Finite-difference steps per parameter (units of the group).
 Eigen::VectorXd difference_steps(const EkfLayout& L) {
@@ -113,33 +77,28 @@ void check_inputs(const Dataset& d) {
   }
 }
 
-// The criterion's Jacobian D_theta eps (rows x dim) by finite differences around theta, whose
-// residuals are r0. Returns the number of EKF runs.
-int difference_jacobian(const EkfPredictor& ekf, const EkfTheta& theta, const EkfLayout& L, int frames,
+// The criterion's Jacobian D_theta eps (rows x dim) around theta, whose residuals are r0: forward
+// differences (one EKF run per parameter) or sensitivity propagation (one differentiated run).
+void criterion_jacobian(const EkfPredictor& ekf, const EkfTheta& theta, const EkfLayout& L, int frames,
                         const Eigen::VectorXd& r0, EkfDerivatives method, Eigen::MatrixXd* J) {
-  const Eigen::VectorXd h = difference_steps(L);
   const int rows = static_cast<int>(r0.size());
+  Eigen::VectorXd rp(rows);
+  if (method == EkfDerivatives::kSensitivity) {
+    if (!ekf.run_sensitivity(theta, L, frames, rp.data(), J)) {
+      throw Error(VIC_ERROR_DIVERGED, "ekf-pem: the EKF fails at the estimate");
+    }
+    return;
+  }
+  const Eigen::VectorXd h = difference_steps(L);
   J->resize(rows, L.dim);
-  Eigen::VectorXd rp(rows), rm(rows);
-  int runs = 0;
   for (int j = 0; j < L.dim; ++j) {
     Eigen::VectorXd d = Eigen::VectorXd::Zero(L.dim);
     d(j) = h(j);
-    ++runs;
-    if (!ekf.run(apply_step(theta, L, d), frames, rp.data())) {
+    if (!ekf.run(ekf_apply_step(theta, L, d), frames, rp.data())) {
       throw Error(VIC_ERROR_DIVERGED, "ekf-pem: the EKF fails near the estimate (a frame leaves the IMU's span)");
     }
-    if (method == EkfDerivatives::kForwardDifference) {
-      J->col(j) = (rp - r0) / h(j);
-    } else {
-      ++runs;
-      if (!ekf.run(apply_step(theta, L, -d), frames, rm.data())) {
-        throw Error(VIC_ERROR_DIVERGED, "ekf-pem: the EKF fails near the estimate (a frame leaves the IMU's span)");
-      }
-      J->col(j) = (rp - rm) / (2.0 * h(j));
-    }
+    J->col(j) = (rp - r0) / h(j);
   }
-  return runs;
 }
 
 }  // namespace
@@ -148,8 +107,31 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
                                     const EkfPemOptions& ekf_options) {
   const Clock::time_point t_start = Clock::now();
   check_inputs(dataset);
+  if (!(options.imu_noise_scale > 0.0) || !std::isfinite(options.imu_noise_scale)) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "ekf-pem: imu_noise_scale must be > 0");
+  }
   if (!(ekf_options.validation_fraction >= 0.0 && ekf_options.validation_fraction < 1.0)) {
     throw Error(VIC_ERROR_INVALID_ARGUMENT, "ekf-pem: validation_fraction must lie in [0, 1)");
+  }
+  // What Hol 2010's model does not contain is refused, never silently ignored (batch-ml has it).
+  if (options.extra_groups != 0) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT,
+                "ekf-pem estimates only the --imu-model preset and the time shift; extra parameter groups "
+                "(line delay, camera intrinsics, single IMU groups) need --backend batch-ml");
+  }
+  if (options.robust_loss != CalibrationOptions::RobustLoss::kNone) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "ekf-pem has no robust loss; use --backend batch-ml");
+  }
+  if (options.bias_walk_scale != 1.0) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT,
+                "ekf-pem models constant biases (Hol 2010 eq. 21): a bias-walk scale needs --backend batch-ml");
+  }
+  if (options.initial_line_delay.value_or(0.0) != 0.0) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT,
+                "ekf-pem models a global shutter: a line delay needs --backend batch-ml");
+  }
+  if (!(options.outlier_rejection_sigmas >= 0.0)) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "ekf-pem: outlier_rejection_sigmas must be >= 0");
   }
   const CameraStream& cam = dataset.cameras[0];
   const std::string corners_file = join_path(dataset.root, "mav0/" + cam.name + "/corners.csv");
@@ -163,6 +145,8 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
   // 2. Camera-only consistency check.
   CameraOnlyOptions co;
   co.pixel_sigma_px = options.pixel_sigma_px;
+  co.outlier_sigmas = options.outlier_rejection_sigmas > 0.0 ? options.outlier_rejection_sigmas
+                                                             : std::numeric_limits<double>::infinity();
   const CameraOnlyFit fit = fit_camera_only(*cam.model, cam.frames, co);
   const double sigma_px = std::max(fit.sigma_px, kMinPixelSigma);
   std::vector<EkfFrame> all_frames;
@@ -207,7 +191,12 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
   const int K_est = ekf_options.validation_fraction > 0.0
                         ? std::max(kMinFrames, static_cast<int>(std::lround((1.0 - ekf_options.validation_fraction) * K)))
                         : K;
-  const EkfPredictor ekf(*cam.model, dataset.imu, t0_ns, dataset.imu_noise, std::move(frames), sigma_px);
+  // The process noise: imu.yaml's white-noise densities times imu_noise_scale (Hol's biases are
+  // constants: no random walk to scale).
+  ImuNoise process_noise = dataset.imu_noise;
+  process_noise.gyroscope_noise_density *= options.imu_noise_scale;
+  process_noise.accelerometer_noise_density *= options.imu_noise_scale;
+  const EkfPredictor ekf(*cam.model, dataset.imu, t0_ns, process_noise, std::move(frames), sigma_px);
   const EkfTheta theta_initial = theta;
 
   EkfLayout L;
@@ -252,7 +241,7 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
     if (need_jacobian) {
       ++iterations;
       Clock::time_point t = Clock::now();
-      difference_jacobian(ekf, theta, L, K_est, r, ekf_options.derivatives, &J);
+      criterion_jacobian(ekf, theta, L, K_est, r, ekf_options.derivatives, &J);
       result.timing.integration_s += seconds_since(t);
       t = Clock::now();
       A.setZero(L.dim, L.dim);
@@ -283,7 +272,7 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
       converged = true;
       break;
     }
-    const EkfTheta trial = apply_step(theta, L, step);
+    const EkfTheta trial = ekf_apply_step(theta, L, step);
     const bool ok = run(trial, &r_trial, &info_trial);
     const double cost_trial = ok ? r_trial.squaredNorm() : INFINITY;
     const double rho = (cost - cost_trial) / predicted;
@@ -317,7 +306,7 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
   // below one sigma; a fresh one if the loop ran out of iterations).
   const Clock::time_point t_cov = Clock::now();
   if (need_jacobian) {
-    difference_jacobian(ekf, theta, L, K_est, r, ekf_options.derivatives, &J);
+    criterion_jacobian(ekf, theta, L, K_est, r, ekf_options.derivatives, &J);
     A.setZero(L.dim, L.dim);
     A.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
     A = A.selfadjointView<Eigen::Lower>();
@@ -330,16 +319,21 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
 
   // 6. Validation: the EKF over every frame with the estimate and with the initial guess.
   const int N_all = ekf.row_offset(K);
-  Eigen::VectorXd r_all(N_all);
-  if (!ekf.run(theta, K, r_all.data())) throw Error(VIC_ERROR_DIVERGED, "ekf-pem: the EKF fails at the estimate");
+  Eigen::VectorXd r_all(N_all), log_s_all(N_all);
   const int first_validation = ekf_options.validation_fraction > 0.0 ? K_est : 0;
   const int v0 = ekf.row_offset(first_validation);
-  result.validation_innovations = innovation_statistics(r_all.data() + v0, N_all - v0);
-  result.validation_innovations.frames = K - first_validation;
-  if (ekf.run(theta_initial, K, r_all.data())) {
-    result.validation_innovations_initial = innovation_statistics(r_all.data() + v0, N_all - v0);
-    result.validation_innovations_initial.frames = K - first_validation;
+  auto validation = [&](const EkfTheta& th, InnovationStatistics* s) {
+    if (!ekf.run(th, K, r_all.data(), nullptr, log_s_all.data())) return false;
+    *s = innovation_statistics(r_all.data() + v0, N_all - v0);
+    s->frames = K - first_validation;
+    const double sum_sq = r_all.tail(N_all - v0).squaredNorm(), sum_log_s = log_s_all.tail(N_all - v0).sum();
+    s->log_likelihood = -0.5 * (sum_sq + sum_log_s) / std::max(N_all - v0, 1) - 0.5 * std::log(2.0 * M_PI);
+    return true;
+  };
+  if (!validation(theta, &result.validation_innovations)) {
+    throw Error(VIC_ERROR_DIVERGED, "ekf-pem: the EKF fails at the estimate");
   }
+  validation(theta_initial, &result.validation_innovations_initial);
   result.timing.covariance_s = seconds_since(t_cov);
 
   // The result.
@@ -369,7 +363,7 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
   result.gravity_target = theta.g_T;
   for (int i = 0; i < 6; ++i) {
     int rr, c;
-    lower_entry(i, &rr, &c);
+    ekf_lower_entry(i, &rr, &c);
     result.sigma_S_g(rr, c) = sd(L.S_g, i);
   }
   for (int i = 0; i < 9; ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unsupported/Eigen/SpecialFunctions>
 
 #include "estimate/allan.hpp"
 
@@ -29,6 +30,8 @@ InnovationStatistics innovation_statistics(const double* values, int n) {
   s.whiteness_lags = m;
   s.whiteness_q = static_cast<double>(n) * (n + 2.0) * q;
   s.whiteness_q_critical = chi_square_quantile(0.95, m);
+  // The regularised upper incomplete gamma Q(m / 2, q / 2) is chi-square(m)'s survival function.
+  s.whiteness_p = m > 0 ? Eigen::numext::igammac(0.5 * m, 0.5 * s.whiteness_q) : 1.0;
   // Histogram against N(0, 1).
   const double width = 2.0 * kInnovationRange / kInnovationBins;
   s.histogram_edges.resize(kInnovationBins + 1);

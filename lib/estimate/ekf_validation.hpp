@@ -4,7 +4,8 @@
 //  - mean and variance;
 //  - whiteness: the Ljung-Box statistic Q = n (n + 2) sum_{k=1..m} rho_k^2 / (n - k) of the sequence
 //    in time order (within a frame in the order of the sequential updates, which are uncorrelated
-//    for a correct model too), chi-square with m degrees of freedom for white innovations;
+//    for a correct model too), chi-square with m degrees of freedom for white innovations, with its
+//    95 % quantile and its p-value P(chi-square(m) > Q);
 //  - a histogram on kInnovationBins equal bins over [-kInnovationRange, kInnovationRange] with the
 //    counts N(0, 1) gives for the same number of values (Fig. 7's black line).
 #pragma once

@@ -217,7 +217,7 @@ NoiseIdentification identify_imu_noise(const std::vector<ImuSample>& imu, const 
   const SamplingSummary sampling = summarize_sampling(imu, source);
   if (n < kMinSamples || sampling.duration_s < kMinDuration_s) {
     throw_bad_input(source, 0,
-                    printf_string("the recording is too short: %.1f s, %zu samples; vic noise "
+                    printf_string("the recording is too short: %.3f s, %zu samples; vic noise "
                                   "needs at least %.0f s and %zu samples at rest (the bias random "
                                   "walk needs minutes to hours)",
                                   sampling.duration_s, n, kMinDuration_s, kMinSamples));

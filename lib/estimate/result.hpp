@@ -134,6 +134,10 @@ struct InnovationStatistics {
   int whiteness_lags = 0;             // m of the Ljung-Box statistic
   double whiteness_q = 0.0;           // ~ chi-square(m) for white innovations
   double whiteness_q_critical = 0.0;  // its 95 % quantile
+  double whiteness_p = 1.0;           // P(chi-square(m) > whiteness_q): small when not white
+  // The Gaussian predictive log-likelihood per value, -1/2 mean(eps_i^2 + ln s_i + ln 2 pi) with s_i
+  // the innovation variance in px^2: larger is better (compares noise models on held-out data).
+  double log_likelihood = 0.0;
   std::vector<double> histogram_edges;     // bins + 1 edges
   std::vector<int> histogram_counts;       // per bin
   std::vector<double> histogram_expected;  // N(0, 1) counts per bin for `count` values
@@ -184,6 +188,10 @@ struct CalibrationResult {
   InnovationStatistics validation_innovations;
   InnovationStatistics validation_innovations_initial;
   CostParts cost_parts;                 // batch-ml
+  // batch-ml: ln det of the whitened information matrix J^T J over the frame states and the estimated
+  // parameters at the estimate (with the cost and the noise terms, a Laplace approximation of the
+  // marginal likelihood: diagnose/bias_walk_test.hpp).
+  double log_det_information = 0.0;
   std::vector<ScoreTest> score_tests;   // batch-ml with CalibrationOptions::score_tests: every group not estimated
   std::optional<ResidualDetails> details;  // batch-ml with CalibrationOptions::keep_residual_details
 };

@@ -53,8 +53,31 @@ json simulation_json(const SimulationComparison& c) {
     region_dv.push_back(vector3_json(c.measured.region_mean_dv.row(i).transpose()));
     region_n.push_back({c.measured.region_corners(i, 0), c.measured.region_corners(i, 1), c.measured.region_corners(i, 2)});
   }
+  // The band powers per axis and band (residual_spectra.hpp), measured and the replicas' mean.
+  json spectra_measured = json::array(), spectra_simulated = json::array();
+  for (int a = 0; a < kSpectrumAxes; ++a) {
+    json m = json::array(), s = json::array();
+    for (int b = 0; b < kSpectrumBands; ++b) {
+      double mean = 0.0;
+      for (const ResidualStatistics& r : c.simulated) mean += r.band_power[a][b];
+      m.push_back(c.measured.band_power[a][b]);
+      s.push_back(c.simulated.empty() ? 0.0 : mean / static_cast<double>(c.simulated.size()));
+    }
+    spectra_measured.push_back(m);
+    spectra_simulated.push_back(s);
+  }
+  json axes = json::array(), bands = json::array(), edges = json::array();
+  for (const char* a : kSpectrumAxisNames) axes.push_back(a);
+  for (const char* b : kSpectrumBandNames) bands.push_back(b);
+  for (double e : kSpectrumBandEdges) edges.push_back(e);
   return {{"method", c.method},
           {"replicas", c.replicas},
+          {"spectra",
+           {{"axes", axes},
+            {"bands", bands},
+            {"band_edges_nyquist", edges},
+            {"measured", spectra_measured},
+            {"simulated_mean", spectra_simulated}}},
           {"family_alpha", c.family_alpha},
           {"consistent", c.consistent},
           {"statistics", stats},
@@ -93,6 +116,8 @@ json diagnosis_to_json(const Diagnosis& d) {
             {"inertial_variance_base", g.inertial_variance_base},
             {"inertial_variance_extended", g.inertial_variance_extended},
             {"validation_frames", g.validation_frames},
+            {"validation_neg2_log_likelihood_base", g.validation_neg2_log_likelihood_base},
+            {"validation_neg2_log_likelihood_extended", g.validation_neg2_log_likelihood_extended},
             {"rotation_change_rad", vector3_json(g.rotation_change_rad)},
             {"translation_change_m", vector3_json(g.translation_change_m)},
             {"sigma_rotation_rad", vector3_json(g.sigma_rotation_rad)},

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "estimate/batch_factors.hpp"
+#include "estimate/imu_integration.hpp"
 #include "io/atomic_file.hpp"
 #include "io/kalibr_yaml.hpp"
 #include "io/number_format.hpp"
@@ -121,7 +124,125 @@ Eigen::Matrix3d matrix3(const YamlFile& file, const YamlValue& value) {
   return M;
 }
 
+// A frame state of the residual details in the estimator's navigation frame T (imu_integration.hpp).
+NavState nav_state_in_target(const FrameStateEstimate& f, const Eigen::Matrix3d& R_T_W) {
+  NavState x;
+  x.R_T_B = R_T_W * f.R_W_B;
+  x.p_T_B = R_T_W * f.p_W_B;
+  x.v_T_B = R_T_W * f.v_W_B;
+  x.b_g = f.b_g;
+  x.b_a = f.b_a;
+  return x;
+}
+
+// One integration step of an interval (kalibr_imu_sample_errors).
+struct IntegrationStep {
+  Eigen::Matrix<double, 9, 15> Phi;                             // d nav(end of step) / d(nav, b_g, b_a)(start)
+  Eigen::Matrix<double, 9, 6> G = Eigen::Matrix<double, 9, 6>::Zero();  // d e_k / d(n_g, n_a) of the step
+  double h = 0.0;
+  int sample = 0;                                               // the measured sample whose window holds it
+};
+
 }  // namespace
+
+KalibrImuSampleErrors kalibr_imu_sample_errors(const CalibrationResult& result, const Dataset& dataset) {
+  if (!result.details || result.details->frames.size() < 2 || result.cameras.size() != 1) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT,
+                "Kalibr output: per-sample IMU errors need the batch-ml residual details of one camera");
+  }
+  if (!dataset.has_imu_noise || dataset.imu.size() < 2) {
+    throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: per-sample IMU errors need the dataset's IMU samples and noise");
+  }
+  const ResidualDetails& details = *result.details;
+  const ImuNoise& noise = dataset.imu_noise;
+  const int64_t t0_ns = dataset.imu.front().t_ns;
+  const ImuIntegrator integrator(dataset.imu, t0_ns, noise);
+  const Eigen::Matrix3d R_T_W = details.R_W_T.transpose();
+  const Eigen::Vector3d& g_T = result.gravity_target;
+  const double timeshift = result.cameras[0].timeshift_cam_imu;
+  auto imu_time = [&](int64_t t_cam_ns) { return 1e-9 * static_cast<double>(t_cam_ns - t0_ns) + timeshift; };
+  const int n_measured = static_cast<int>(dataset.imu.size());
+  std::vector<double> t_measured(n_measured);
+  for (int l = 0; l < n_measured; ++l) t_measured[l] = 1e-9 * static_cast<double>(dataset.imu[l].t_ns - t0_ns);
+  // The measured sample nearest to t (whose window, between the midpoints to its neighbours, holds t).
+  auto nearest_sample = [&](double t) {
+    const int above = static_cast<int>(std::lower_bound(t_measured.begin(), t_measured.end(), t) - t_measured.begin());
+    if (above == 0) return 0;
+    if (above == n_measured) return n_measured - 1;
+    return t - t_measured[above - 1] <= t_measured[above] - t ? above - 1 : above;
+  };
+  Eigen::Matrix<double, 6, 1> variance_density;  // sigma^2 of (n_g, n_a)
+  variance_density << Eigen::Vector3d::Constant(noise.gyroscope_noise_density * noise.gyroscope_noise_density),
+      Eigen::Vector3d::Constant(noise.accelerometer_noise_density * noise.accelerometer_noise_density);
+
+  // Per measured sample: sum over its window's steps of sigma^2 G_j^T C^-1 e, and the length covered.
+  std::vector<Eigen::Matrix<double, 6, 1>> window_sum(n_measured, Eigen::Matrix<double, 6, 1>::Zero());
+  std::vector<double> window_length(n_measured, 0.0);
+  std::vector<IntegrationStep> steps;
+  int node = 0;  // the first refined sample after the current step's start
+  const int n_nodes = integrator.num_samples();
+  for (size_t k = 1; k < details.frames.size(); ++k) {
+    const NavState prev = nav_state_in_target(details.frames[k - 1], R_T_W);
+    const NavState cur = nav_state_in_target(details.frames[k], R_T_W);
+    const double t_a = imu_time(details.frames[k - 1].t_ns), t_b = imu_time(details.frames[k].t_ns);
+    // Forward over the integrator's nodes: t_a, the refined samples inside (t_a, t_b), t_b.
+    steps.clear();
+    while (node < n_nodes && integrator.time(node) <= t_a) ++node;
+    NavState x = prev;
+    ImuPrediction step_prediction;
+    for (double t = t_a; t < t_b;) {
+      const double t_next = node < n_nodes && integrator.time(node) < t_b ? integrator.time(node++) : t_b;
+      if (!integrator.integrate(t, t_next, x, result.imu, g_T, ImuIntegrator::Jacobians::kState, &step_prediction)) {
+        throw Error(VIC_ERROR_INVALID_ARGUMENT,
+                    "Kalibr output: the dataset's IMU samples do not span the result's frames");
+      }
+      IntegrationStep s;
+      s.Phi = step_prediction.Phi_nav;
+      s.h = t_next - t;
+      s.sample = nearest_sample(0.5 * (t + t_next));
+      steps.push_back(s);
+      x = step_prediction.end;
+      t = t_next;
+    }
+    // The interval's residual (Nikolic 2016 eq. 21) at the estimate, against the chained prediction.
+    ImuPrediction prediction;
+    prediction.end = x;
+    prediction.dt = t_b - t_a;
+    Vector15d e;
+    inertial_residual(prev, cur, prediction, Eigen::Matrix<double, 3, 2>::Zero(), &e, nullptr);
+    // Backward: P = d nav(t_b) / d nav(end of step j), G_j = P B_j with B_j the step's bias columns.
+    // The noise that makes the prediction meet frame k solves M G n = e with M = d e / d nav(t_b) =
+    // diag(Jr^-1(e_theta), I) (d Log(R_k R^T Exp(-d)) = -Jr^-1 d); M drops out of the MAP estimate,
+    // (M G)^T (M C M^T)^-1 e = G^T C^-1 M^-1 e and M^-1 e = e as Jr(e_theta) e_theta = e_theta.
+    Eigen::Matrix<double, 9, 9> P = Eigen::Matrix<double, 9, 9>::Identity();
+    Eigen::Matrix<double, 9, 9> C = Eigen::Matrix<double, 9, 9>::Zero();
+    for (auto s = steps.rbegin(); s != steps.rend(); ++s) {
+      s->G.noalias() = P * s->Phi.rightCols<6>();  // a bias held over the step alone = the step's noise
+      C.noalias() += s->G * (variance_density / s->h).asDiagonal() * s->G.transpose();
+      P = (P * s->Phi.leftCols<9>()).eval();
+    }
+    const Eigen::LLT<Eigen::Matrix<double, 9, 9>> llt(C);
+    if (llt.info() != Eigen::Success) {
+      throw Error(VIC_ERROR_INVALID_ARGUMENT, "Kalibr output: an interval's inertial noise covariance is singular");
+    }
+    const Eigen::Matrix<double, 9, 1> C_inv_e = llt.solve(e.head<9>());
+    for (const IntegrationStep& s : steps) {
+      window_sum[s.sample].noalias() += variance_density.cwiseProduct(s.G.transpose() * C_inv_e);
+      window_length[s.sample] += s.h;
+    }
+  }
+
+  KalibrImuSampleErrors out;
+  const double t_first = imu_time(details.frames.front().t_ns), t_last = imu_time(details.frames.back().t_ns);
+  for (int l = 0; l < n_measured; ++l) {
+    if (t_measured[l] < t_first || t_measured[l] > t_last || !(window_length[l] > 0.0)) continue;
+    const Eigen::Matrix<double, 6, 1> mean = window_sum[l] / window_length[l];
+    out.t_ns.push_back(dataset.imu[l].t_ns);
+    out.gyro.push_back(mean.head<3>());
+    out.accel.push_back(mean.tail<3>());
+  }
+  return out;
+}
 
 KalibrImuIntrinsics kalibr_imu_intrinsics(const ImuIntrinsics& imu) {
   if (!is_lower_triangular(imu.S_g)) {
@@ -265,18 +386,35 @@ std::string kalibr_results_text(const CalibrationResult& result, const Dataset& 
   const bool calibrated = is_calibrated(result.imu);
   std::ostringstream out;
   // Per corner, Kalibr reports the mean, median and std of |e| (px) and of sqrt(e^T R^-1 e) =
-  // |e| / sigma_px; per inertial residual, of |e|. With the residual details (one camera) the corner
-  // lines are Kalibr's; without them vic has per-axis RMS figures only, so the lines give the RMS of
-  // the same norms: sqrt(2) x the per-axis reprojection RMS, sqrt(2 x the visual cost per row), and
-  // for the inertial lines always sqrt(3) x the per-axis RMS (vic's inertial residuals are the mean
-  // rate and specific-force errors over each frame interval).
+  // |e| / sigma_px; per IMU sample, of |e| (measured minus predicted) and of |e| / sigma_d with
+  // Kalibr's discrete noise sigma_d = density x sqrt(update_rate). With the residual details (batch-ml,
+  // one camera) the lines are Kalibr's, the IMU samples' errors those of kalibr_imu_sample_errors.
+  // Without them vic has per-axis RMS figures for the corners only, so the corner lines give the RMS
+  // of the same norms (sqrt(2) x the per-axis reprojection RMS, sqrt(2 x the visual cost per row))
+  // and the IMU lines say that they are not available.
+  const bool with_details = result.details && result.cameras.size() == 1;
   std::vector<double> normalized_norms, px_norms;
-  if (result.details && result.cameras.size() == 1 && !result.details->corners.empty()) {
+  std::vector<double> gyro_norms, gyro_normalized, accel_norms, accel_normalized;
+  if (with_details) {
     for (const CornerResidual& c : result.details->corners) {
       normalized_norms.push_back(std::hypot(c.du, c.dv));
       px_norms.push_back(normalized_norms.back() * result.pixel_sigma_px);
     }
   }
+  if (with_details && result.details->frames.size() >= 2) {
+    const KalibrImuSampleErrors imu_errors = kalibr_imu_sample_errors(result, dataset);
+    const double sqrt_rate = std::sqrt(noise.update_rate);
+    for (size_t l = 0; l < imu_errors.t_ns.size(); ++l) {
+      gyro_norms.push_back(imu_errors.gyro[l].norm());
+      gyro_normalized.push_back(gyro_norms.back() / (noise.gyroscope_noise_density * sqrt_rate));
+      accel_norms.push_back(imu_errors.accel[l].norm());
+      accel_normalized.push_back(accel_norms.back() / (noise.accelerometer_noise_density * sqrt_rate));
+    }
+  }
+  auto imu_statistics = [](const std::vector<double>& norms) {
+    return norms.empty() ? std::string("n/a (per-sample errors need the batch-ml residual details)")
+                         : norm_statistics(norms);
+  };
   out << "Calibration results\n===================\n";
   out << "Normalized Residuals\n----------------------------\n";
   for (size_t n = 0; n < result.cameras.size(); ++n) {
@@ -285,18 +423,16 @@ std::string kalibr_results_text(const CalibrationResult& result, const Dataset& 
                                      : norm_statistics(normalized_norms))
         << "\n";
   }
-  out << "Inertial error (imu0):          normalized cost per residual row "
-      << num(result.imu_residuals.normalized_cost) << "\n\n";
+  out << "Gyroscope error (imu0):        " << imu_statistics(gyro_normalized) << "\n";
+  out << "Accelerometer error (imu0):    " << imu_statistics(accel_normalized) << "\n\n";
   out << "Residuals\n----------------------------\n";
   for (size_t n = 0; n < result.cameras.size(); ++n) {
     out << "Reprojection error (cam" << n << ") [px]:     "
         << (px_norms.empty() ? "rms " + num(std::sqrt(2.0) * result.reprojection_rms_px) : norm_statistics(px_norms))
         << "\n";
   }
-  out << "Gyroscope error (imu0) [rad/s]:     rms " << num(std::sqrt(3.0) * result.imu_residuals.gyro_rms_rad_s)
-      << " (mean over each frame interval)\n";
-  out << "Accelerometer error (imu0) [m/s^2]: rms " << num(std::sqrt(3.0) * result.imu_residuals.accel_rms_m_s2)
-      << " (mean over each frame interval)\n";
+  out << "Gyroscope error (imu0) [rad/s]:     " << imu_statistics(gyro_norms) << "\n";
+  out << "Accelerometer error (imu0) [m/s^2]: " << imu_statistics(accel_norms) << "\n";
 
   for (size_t n = 0; n < result.cameras.size(); ++n) {
     const CameraCalibration& c = result.cameras[n];
@@ -367,6 +503,10 @@ std::string kalibr_results_text(const CalibrationResult& result, const Dataset& 
   out << "reprojection RMS per axis [px]: " << num(result.reprojection_rms_px)
       << ", normalized cost: " << num(result.normalized_cost) << ", corner noise used [px]: "
       << num(result.pixel_sigma_px) << "\n";
+  out << "inertial residuals over each frame interval: mean-rate RMS per axis [rad/s] "
+      << num(result.imu_residuals.gyro_rms_rad_s) << ", mean specific-force RMS per axis [m/s^2] "
+      << num(result.imu_residuals.accel_rms_m_s2) << ", normalized cost per residual row "
+      << num(result.imu_residuals.normalized_cost) << "\n";
   out << "frames used: " << result.frames_used << ", frames dropped: " << result.frames_dropped
       << ", outliers removed: " << result.outliers_removed << "\n";
   for (size_t n = 0; n < result.cameras.size(); ++n) {

@@ -18,7 +18,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "estimate/result.hpp"
 #include "models/dataset.hpp"
@@ -54,10 +56,35 @@ struct KalibrImuFile {
 // gyroscopes: {A, C_gyro_i, M}, model}). Bad input: vic::Error(VIC_ERROR_BAD_INPUT, "FILE:LINE: ...").
 KalibrImuFile read_kalibr_imu_file(const std::string& path);
 
+// Kalibr's per-sample inertial errors (results-imucam.txt "Gyroscope error", "Accelerometer error":
+// measured minus model-predicted rate and specific force at each IMU sample) for vic's batch-ml model,
+// whose states sit at the frames and which integrates the IMU between them (Nikolic 2016 Sec. IV):
+// the model-predicted measurement at a sample is the one of the most probable noise given the fit,
+// so a sample's error is the MAP estimate (conditional mean) of its white noise given its interval's
+// residual e_k at the estimate. Linearised, e_k = sum_j G_j n_j (Nikolic 2016 eqs. 18, 21): n_j is the
+// mean white noise (gyro, accel; variance sigma^2 / h_j, sigma the imu.yaml densities) over step j of
+// the integration, G_j its effect on e_k (the effect of a bias confined to step j, through the
+// steps' transition matrices). Then
+//   E[n_j | e_k] = (sigma^2 / h_j) G_j^T C_k^-1 e_k,   C_k = sum_j G_j (sigma^2 / h_j) G_j^T (~ Q_k),
+// and a sample's error is the mean of that over the sample's window (between the midpoints to its
+// neighbours), the noise a sample of density sigma carries at variance sigma^2 x rate (Kalibr's
+// "discrete" noise): mean_l = (sigma^2 / H_l) sum_{j in l} G_j^T C_k^-1 e_k, H_l the window's covered
+// length. Unchanged by a common scale of both densities. Only samples inside the solve's span of
+// frames (IMU clock) are listed. Needs the result's residual details (one camera) and the dataset it
+// was fitted to; throws vic::Error(VIC_ERROR_INVALID_ARGUMENT) without them or when the dataset's IMU
+// samples do not span the frames.
+struct KalibrImuSampleErrors {
+  std::vector<int64_t> t_ns;            // the samples' stamps (IMU clock)
+  std::vector<Eigen::Vector3d> gyro;    // rad/s, in the gyroscope's measurement axes
+  std::vector<Eigen::Vector3d> accel;   // m/s^2, in the accelerometer's measurement axes
+};
+KalibrImuSampleErrors kalibr_imu_sample_errors(const CalibrationResult& result, const Dataset& dataset);
+
 // The three files' text. The cameras are the result's (intrinsics: the result's camera model when it
 // has one, else the dataset camera of the same name); the IMU noise is the dataset's. Throws
 // vic::Error(VIC_ERROR_INVALID_ARGUMENT) when the result has no camera, a camera has no intrinsics
-// or the dataset no IMU noise.
+// or the dataset no IMU noise. results-imucam.txt's IMU error lines are those of
+// kalibr_imu_sample_errors when the result has the residual details (with frames), else "n/a".
 std::string kalibr_camchain_imucam_yaml(const CalibrationResult& result, const Dataset& dataset);
 std::string kalibr_imu_yaml(const CalibrationResult& result, const Dataset& dataset);
 std::string kalibr_results_text(const CalibrationResult& result, const Dataset& dataset);

@@ -48,6 +48,29 @@ json observability_json(const std::vector<ParameterGroupReport>& groups) {
   return reports;
 }
 
+// ekf-pem's validation statistics (Hol 2010 Sec. 5, Fig. 7; estimate/ekf_validation.hpp).
+json innovations_json(const InnovationStatistics& s) {
+  return {{"frames", s.frames},
+          {"count", s.count},
+          {"mean", s.mean},
+          {"variance", s.variance},
+          {"log_likelihood", s.log_likelihood},
+          {"ljung_box",
+           {{"statistic", s.whiteness_q},
+            {"dof", s.whiteness_lags},
+            {"p_value", s.whiteness_p},
+            {"critical_95", s.whiteness_q_critical}}},
+          {"histogram",
+           {{"edges", s.histogram_edges}, {"counts", s.histogram_counts}, {"expected_normal", s.histogram_expected}}}};
+}
+
+json validation_json(const CalibrationResult& r) {
+  json v = innovations_json(r.validation_innovations);
+  v["initial_guess"] = r.validation_innovations_initial.count > 0 ? innovations_json(r.validation_innovations_initial)
+                                                                  : json(nullptr);
+  return v;
+}
+
 std::string version_string() {
   return std::to_string(VIC_VERSION_MAJOR) + "." + std::to_string(VIC_VERSION_MINOR) + "." +
          std::to_string(VIC_VERSION_PATCH);
@@ -167,6 +190,54 @@ class Reader {
   std::string file_;
 };
 
+InnovationStatistics read_innovations(const Reader& in, const json& v, const std::string& where) {
+  InnovationStatistics s;
+  const auto count = [&](const json& object, const std::string& at, const char* name) {
+    const json& value = in.key(object, at, name);
+    if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > INT32_MAX) {
+      in.fail(Reader::join(at, name), "expected a non-negative integer, got " + value.dump());
+    }
+    return value.get<int>();
+  };
+  s.frames = count(v, where, "frames");
+  s.count = count(v, where, "count");
+  s.mean = in.number(v, where, "mean");
+  s.variance = in.non_negative(v, where, "variance");
+  s.log_likelihood = in.number(v, where, "log_likelihood");
+  const std::string lb = Reader::join(where, "ljung_box");
+  const json& ljung_box = in.key(v, where, "ljung_box");
+  s.whiteness_q = in.non_negative(ljung_box, lb, "statistic");
+  s.whiteness_lags = count(ljung_box, lb, "dof");
+  s.whiteness_p = in.non_negative(ljung_box, lb, "p_value");
+  s.whiteness_q_critical = in.non_negative(ljung_box, lb, "critical_95");
+  if (s.whiteness_p > 1.0) in.fail(lb + ".p_value", "must be <= 1");
+  const std::string hw = Reader::join(where, "histogram");
+  const json& histogram = in.key(v, where, "histogram");
+  const auto numbers = [&](const char* name, std::vector<double>* out) {
+    const json& a = in.key(histogram, hw, name);
+    if (!a.is_array()) in.fail(hw + "." + name, "expected an array of numbers");
+    for (const json& e : a) {
+      if (!e.is_number() || !std::isfinite(e.get<double>())) in.fail(hw + "." + name, "expected finite numbers");
+      out->push_back(e.get<double>());
+    }
+  };
+  numbers("edges", &s.histogram_edges);
+  numbers("expected_normal", &s.histogram_expected);
+  const json& counts = in.key(histogram, hw, "counts");
+  if (!counts.is_array()) in.fail(hw + ".counts", "expected an array of counts");
+  for (const json& e : counts) {
+    if (!e.is_number_integer() || e.get<int64_t>() < 0 || e.get<int64_t>() > INT32_MAX) {
+      in.fail(hw + ".counts", "expected non-negative integers");
+    }
+    s.histogram_counts.push_back(e.get<int>());
+  }
+  if (s.histogram_counts.size() != s.histogram_expected.size() ||
+      s.histogram_edges.size() != s.histogram_counts.size() + 1) {
+    in.fail(hw, "expected one more edge than counts and as many expected_normal as counts");
+  }
+  return s;
+}
+
 std::vector<ParameterGroupReport> read_observability(const Reader& in, const json& groups) {
   if (!groups.is_array()) in.fail("observability", "expected an array");
   std::vector<ParameterGroupReport> reports;
@@ -236,7 +307,7 @@ json result_to_json(const CalibrationResult& r) {
     }
     cameras.push_back(std::move(camera));
   }
-  return {{"vic_version", version_string()},
+  json j = {{"vic_version", version_string()},
           {"backend", r.backend},
           {"imu_model", model_name},
           {"converged", r.converged},
@@ -262,6 +333,9 @@ json result_to_json(const CalibrationResult& r) {
             {"frames_used", r.frames_used},
             {"frames_dropped", r.frames_dropped}}},
           {"observability", observability_json(r.observability)}};
+  // ekf-pem only: the validation part's normalised innovations (an addition to conventions.md).
+  if (r.validation_innovations.count > 0) j["validation"] = validation_json(r);
+  return j;
 }
 
 std::string json_to_yaml(const json& j) {
@@ -344,6 +418,12 @@ CalibrationResult result_from_json(const json& j, const std::string& file) {
   optional_count("frames_used", &r.frames_used);
   optional_count("frames_dropped", &r.frames_dropped);
   if (j.contains("observability")) r.observability = read_observability(in, j["observability"]);
+  if (j.contains("validation")) {
+    const json& v = j["validation"];
+    r.validation_innovations = read_innovations(in, v, "validation");
+    const json& initial = in.key(v, "validation", "initial_guess");
+    if (!initial.is_null()) r.validation_innovations_initial = read_innovations(in, initial, "validation.initial_guess");
+  }
   return r;
 }
 

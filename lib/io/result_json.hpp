@@ -17,7 +17,11 @@ namespace vic {
 // be added"): residuals{visual_normalized_cost, gyro_rms_rad_s, accel_rms_m_s2, imu_normalized_cost,
 // pixel_sigma_px, outliers_removed, frames_used, frames_dropped} and observability[{name,
 // dimension, estimated, observable, sigma[dimension], worst_sigma, threshold, missing_motion (null
-// when observable)}]. Doubles survive dump() and parse() exactly.
+// when observable)}], and for ekf-pem results only validation{frames, count, mean, variance, log_likelihood,
+// ljung_box{statistic, dof, p_value, critical_95}, histogram{edges, counts, expected_normal},
+// initial_guess (the same object at the initial guess, without initial_guess; null when the EKF
+// failed there)}: the validation part's normalised innovations (Hol 2010 Sec. 5, Fig. 7;
+// estimate/ekf_validation.hpp). Doubles survive dump() and parse() exactly.
 nlohmann::json result_to_json(const CalibrationResult& r);
 
 // Any result object (result_to_json's, or one with keys added, e.g. "gates") as YAML: yaml-cpp's

@@ -1,6 +1,6 @@
 // Benchmark of the batch-ml backend: prints the figures of its acceptance (issue 3).
 //
-//   bench_batch_ml [speed] [euroc] [extensions] [montecarlo [SEEDS]] [bad]   (no argument: all, 100 seeds)
+//   bench_batch_ml [speed] [euroc] [extensions] [windows] [montecarlo [SEEDS]] [bad]   (no argument: all, 100 seeds)
 //
 //  speed       the full EuRoC imu_april cam0 dataset with scale-misalignment-gsens: wall and CPU
 //              time of loading and of each stage, peak memory; the two sparse solvers compared;
@@ -10,6 +10,11 @@
 //              24-47 s, 47-70 s, against EuRoC's published cam0 extrinsics and basalt's.
 //  extensions  the same with the camera intrinsics and / or the line delay free, and the score
 //              tests and cost parts of the two base fits.
+//  windows     where the three EuRoC windows' disagreement comes from: per pair of windows the
+//              extrinsic difference in units of the combined sigma, per window the time shift, the
+//              motion excitation and the iterations, for the base fits and one suspect changed at a
+//              time (start point, intrinsics of all frames, corner offset, bias walk, IMU noise,
+//              outlier handling, time shift, one IMU-intrinsic group).
 //  montecarlo  simulated MPU9150-grade data (Nikolic 2016 Table II noise, 400 Hz IMU, 20 Hz camera,
 //              20 s, Table V-sized scale/misalignment, small g-sensitivity, 3 ms shift): RMS error,
 //              mean error / sigma and std / reported sigma over the seeds.
@@ -21,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -30,6 +36,8 @@
 #include "io/euroc.hpp"
 #include "math/so3.hpp"
 #include "sim/simulator.hpp"
+#include "euroc_reference.hpp"
+#include "mpu9150_setup.hpp"
 
 using namespace vic;
 
@@ -48,23 +56,11 @@ double peak_rss_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-std::string data_dir() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
-}
-
-// The references of shared/data/README.md.
-Eigen::Matrix4d euroc_T_imu_cam() {
-  Eigen::Matrix4d T;
-  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0,
-      0, 1;
-  return T;
-}
-Eigen::Matrix3d basalt_R_imu_cam() {
-  return Eigen::Quaterniond(0.71231, -0.00724, 0.00754, 0.70178).normalized().toRotationMatrix();
-}
-const Eigen::Vector3d kBasaltP(-0.01677, -0.06894, 0.00514);
+// The EuRoC sequence and its references (tests/common/euroc_reference.hpp).
+using vic::test::euroc_dir;
+using vic::test::basalt_R_imu_cam;
+using vic::test::euroc_T_imu_cam;
+const Eigen::Vector3d kBasaltP = vic::test::basalt_p_imu_cam();
 
 Eigen::Vector3d p_imu_cam(const CalibrationResult& r) {
   const Eigen::Matrix4d& T = r.cameras[0].T_cam_imu;
@@ -101,28 +97,7 @@ void print_timing(const char* label, const CalibrationResult& r, double wall, do
 
 // ------------------------------------------------------------------------------------------------
 
-SimConfig mpu9150_config(uint64_t seed, double duration_s) {
-  // Nikolic 2016 Table II (MPU9150) noise; 400 Hz IMU, 20 Hz camera; IMU intrinsics of Table V's
-  // size; rotation 1.25 x the simulator's default amplitudes and frequencies (peak rates ~2 rad/s).
-  SimConfig c;
-  c.seed = seed;
-  c.duration_s = duration_s;
-  c.imu_rate_hz = 400.0;
-  c.camera_rate_hz = 20.0;
-  c.timeshift_cam_imu = 0.003;
-  c.imu_noise.gyroscope_noise_density = 8.94e-5;
-  c.imu_noise.gyroscope_random_walk = 1.08e-5;
-  c.imu_noise.accelerometer_noise_density = 2.24e-3;
-  c.imu_noise.accelerometer_random_walk = 7.53e-5;
-  c.imu_noise.update_rate = 400.0;
-  c.S_g << 1.00218, 0.0, 0.0, -0.0163, 0.99023, 0.0, 0.00881, 0.00136, 1.00233;
-  c.S_a << 0.99861, 0.0000353, -0.0000257, 0.0000027, 1.00619, 0.0000464, 0.0000115, -0.0000116, 1.00574;
-  c.T_g << 2e-4, -1e-4, 3e-4, 1e-4, 2e-4, -2e-4, -3e-4, 1e-4, 1e-4;
-  c.trajectory.rotation_amplitude_rad *= 1.25;
-  c.trajectory.rotation_frequency_hz *= 1.25;
-  c.trajectory.position_frequency_hz *= 1.25;
-  return c;
-}
+using vic::test::mpu9150_config;  // tests/common/mpu9150_setup.hpp
 
 void bench_speed() {
   std::printf("== speed: EuRoC imu_april cam0 (72 s), scale-misalignment-gsens, one thread ==\n");
@@ -136,7 +111,7 @@ void bench_speed() {
   for (int run = 0; run < 3; ++run) {
     const Clock::time_point w0 = Clock::now();
     const double c0 = cpu_now();
-    const Dataset d = load_dataset(data_dir());
+    const Dataset d = load_dataset(euroc_dir());
     const double load_wall = wall_since(w0), load_cpu = cpu_now() - c0;
     CalibrationOptions o;
     o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
@@ -153,7 +128,7 @@ void bench_speed() {
   std::printf(" best total wall %.3f s (goal <= 1 s); peak memory (RSS) %.1f MB\n", best_total, peak_rss_mb());
 
   std::printf(" sparse solvers on the same problem (solve = all iterations, covariance = final Schur):\n");
-  const Dataset d = load_dataset(data_dir());
+  const Dataset d = load_dataset(euroc_dir());
   for (BatchSolverMethod m : {BatchSolverMethod::kBlockElimination, BatchSolverMethod::kCholmod}) {
     CalibrationOptions o;
     o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
@@ -204,7 +179,7 @@ struct EurocVariant {
 
 void bench_euroc(bool extensions) {
   std::printf("== EuRoC imu_april cam0 (Nikolic 2016 Table III analogue) ==\n");
-  const Dataset full = load_dataset(data_dir());
+  const Dataset full = load_dataset(euroc_dir());
   const Eigen::Matrix4d T_ref = euroc_T_imu_cam();
   const Eigen::Vector3d p_euroc = T_ref.topRightCorner<3, 1>();
   const Eigen::Matrix3d R_euroc = T_ref.topLeftCorner<3, 3>();
@@ -315,6 +290,176 @@ void bench_euroc(bool extensions) {
 
 // ------------------------------------------------------------------------------------------------
 
+// Where the three EuRoC windows' disagreement comes from: per pair of windows the extrinsic
+// difference against the windows' combined covariance (the windows share no frames, so their
+// estimates are independent and cov(a - b) = cov_a + cov_b), for the base fits and for variants that
+// each change one suspect (camera intrinsics, bias walk, IMU noise, corner convention, outliers),
+// plus each window's motion excitation.
+struct WindowFit {
+  Eigen::Vector3d p, rot_vs_first;  // p_imu_cam; Log(R_C_B,first^T R_C_B) (IMU frame)
+  Eigen::Matrix3d R_C_B;
+  Eigen::Matrix<double, 6, 6> cov;
+  double timeshift = 0.0, cost = 0.0;
+  int iterations = 0;
+  bool converged = false;
+  Eigen::Vector3d S_g_diag, sigma_S_g_diag;  // gyro scale and its sigma (0: not estimated)
+};
+
+void print_window_agreement(const char* label, const std::vector<WindowFit>& w) {
+  double dp = 0.0, dr = 0.0, z_max = 0.0, chi2_max = 0.0;
+  std::string pairs;
+  for (size_t i = 0; i < w.size(); ++i) {
+    for (size_t j = i + 1; j < w.size(); ++j) {
+      Eigen::Matrix<double, 6, 1> d;
+      d.head<3>() = Log(w[i].R_C_B.transpose() * w[j].R_C_B);  // same IMU-frame convention as cov
+      d.tail<3>() = w[j].p - w[i].p;
+      const Eigen::Matrix<double, 6, 6> C = w[i].cov + w[j].cov;
+      const double chi2 = d.dot(C.ldlt().solve(d));
+      dp = std::max(dp, d.tail<3>().norm());
+      dr = std::max(dr, d.head<3>().norm());
+      chi2_max = std::max(chi2_max, chi2);
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "\n    %zu-%zu: dp (%6.2f, %6.2f, %6.2f) mm = (%5.1f, %5.1f, %5.1f) sigma; drot (%5.2f, %5.2f, %5.2f) mrad = (%5.1f, %5.1f, %5.1f) sigma; chi2(6) %.0f",
+                    i + 1, j + 1, 1e3 * d(3), 1e3 * d(4), 1e3 * d(5), d(3) / std::sqrt(C(3, 3)), d(4) / std::sqrt(C(4, 4)),
+                    d(5) / std::sqrt(C(5, 5)), 1e3 * d(0), 1e3 * d(1), 1e3 * d(2), d(0) / std::sqrt(C(0, 0)),
+                    d(1) / std::sqrt(C(1, 1)), d(2) / std::sqrt(C(2, 2)), chi2);
+      pairs += buf;
+      for (int k = 0; k < 6; ++k) z_max = std::max(z_max, std::abs(d(k)) / std::sqrt(C(k, k)));
+    }
+  }
+  std::printf("  %-40s max |dp| %6.2f mm, max |drot| %5.2f mrad, max |z| %5.1f, max chi2(6) %6.0f; ts [ms]", label,
+              1e3 * dp, 1e3 * dr, z_max, chi2_max);
+  for (const WindowFit& f : w) std::printf(" %.3f", 1e3 * f.timeshift);
+  std::printf("; iterations");
+  for (const WindowFit& f : w) std::printf(" %d%s", f.iterations, f.converged ? "" : " (NOT converged)");
+  std::printf("; p_imu_cam [mm]");
+  for (const WindowFit& f : w) std::printf(" (%.2f %.2f %.2f)", 1e3 * f.p.x(), 1e3 * f.p.y(), 1e3 * f.p.z());
+  std::printf("; sigma_p [mm]");
+  for (const WindowFit& f : w) {
+    std::printf(" (%.2f %.2f %.2f)", 1e3 * std::sqrt(f.cov(3, 3)), 1e3 * std::sqrt(f.cov(4, 4)), 1e3 * std::sqrt(f.cov(5, 5)));
+  }
+  if (w[0].sigma_S_g_diag.maxCoeff() > 0.0) {
+    std::printf("\n    gyro scale diag(S_g) per window (sigma):");
+    for (const WindowFit& f : w) {
+      std::printf(" (%.4f %.4f %.4f) (%.4f %.4f %.4f)", f.S_g_diag.x(), f.S_g_diag.y(), f.S_g_diag.z(),
+                  f.sigma_S_g_diag.x(), f.sigma_S_g_diag.y(), f.sigma_S_g_diag.z());
+    }
+  }
+  std::printf("%s\n", pairs.c_str());
+}
+
+void bench_windows() {
+  std::printf("== EuRoC windows 1-24 s, 24-47 s, 47-70 s: sources of the disagreement ==\n");
+  const Dataset full = load_dataset(euroc_dir());
+  const double windows[3][2] = {{1.0, 24.0}, {24.0, 47.0}, {47.0, 70.0}};
+  // Motion excitation per window: RMS angular rate and RMS specific force minus its mean, per IMU axis.
+  for (const auto& win : windows) {
+    const Dataset d = window(full, win[0], win[1]);
+    Eigen::Vector3d w2 = Eigen::Vector3d::Zero(), a_mean = Eigen::Vector3d::Zero(), a2 = Eigen::Vector3d::Zero();
+    for (const ImuSample& s : d.imu) {
+      w2 += s.gyro.cwiseAbs2();
+      a_mean += s.accel;
+    }
+    a_mean /= static_cast<double>(d.imu.size());
+    for (const ImuSample& s : d.imu) a2 += (s.accel - a_mean).cwiseAbs2();
+    const double n = static_cast<double>(d.imu.size());
+    size_t corners = 0;
+    for (const Frame& f : d.cameras[0].frames) corners += f.observations.size();
+    std::printf(" %2.0f-%2.0f s: %zu frames, %zu corners; RMS rate (%.2f, %.2f, %.2f) rad/s; RMS accel - mean (%.2f, %.2f, %.2f) m/s^2\n",
+                win[0], win[1], d.cameras[0].frames.size(), corners, std::sqrt(w2.x() / n), std::sqrt(w2.y() / n),
+                std::sqrt(w2.z() / n), std::sqrt(a2.x() / n), std::sqrt(a2.y() / n), std::sqrt(a2.z() / n));
+  }
+  struct Variant {
+    const char* label;
+    std::function<void(Dataset*, CalibrationOptions*)> change;
+  };
+  const std::vector<Variant> variants = {
+      {"base", [](Dataset*, CalibrationOptions*) {}},
+      {"corners + (0.5, 0.5) px", [](Dataset* d, CalibrationOptions*) {
+         for (Frame& f : d->cameras[0].frames) for (Observation& o : f.observations) o.uv += Eigen::Vector2d(0.5, 0.5);
+       }},
+      {"bias walk x0.1", [](Dataset*, CalibrationOptions* o) { o->bias_walk_scale = 0.1; }},
+      {"bias walk x10", [](Dataset*, CalibrationOptions* o) { o->bias_walk_scale = 10.0; }},
+      {"imu noise x2", [](Dataset*, CalibrationOptions* o) { o->imu_noise_scale = 2.0; }},
+      {"outliers at 3 sigma + Huber", [](Dataset*, CalibrationOptions* o) {
+         o->outlier_rejection_sigmas = 3.0;
+         o->robust_loss = CalibrationOptions::RobustLoss::kHuber;
+       }},
+      {"no outlier rejection", [](Dataset*, CalibrationOptions* o) { o->outlier_rejection_sigmas = 0.0; }},
+      {"time shift fixed at 0", [](Dataset*, CalibrationOptions* o) { o->estimate_timeshift = false; }},
+  };
+  for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
+    std::printf(" %s:\n", imu_model_name(model));
+    // The fit on all frames, and with the intrinsics free (then held fixed in each window).
+    CalibrationOptions oa;
+    oa.imu_model = model;
+    const CalibrationResult all = calibrate(full, VIC_BACKEND_BATCH_ML, oa);
+    oa.extra_groups = param_group_bit(ParamGroup::kCameraIntrinsics);
+    const CalibrationResult all_intr = calibrate(full, VIC_BACKEND_BATCH_ML, oa);
+    const Eigen::VectorXd& ci = all_intr.cameras[0].camera->params();
+    const Eigen::VectorXd& si = all_intr.cameras[0].sigma_camera_params;
+    std::printf("  intrinsics from all frames: f (%.3f, %.3f) c (%.3f, %.3f) k (%.5f, %.5f, %.6f, %.6f); sigma f (%.3f, %.3f) "
+                "c (%.3f, %.3f); camchain f (%.3f, %.3f) c (%.3f, %.3f) k (%.5f, %.5f, %.6f, %.6f)\n",
+                ci(0), ci(1), ci(2), ci(3), ci(4), ci(5), ci(6), ci(7), si(0), si(1), si(2), si(3),
+                full.cameras[0].model->params()(0), full.cameras[0].model->params()(1), full.cameras[0].model->params()(2),
+                full.cameras[0].model->params()(3), full.cameras[0].model->params()(4), full.cameras[0].model->params()(5),
+                full.cameras[0].model->params()(6), full.cameras[0].model->params()(7));
+    std::vector<Variant> per_model = variants;
+    per_model.insert(per_model.begin() + 1, Variant{"start at the all-frames estimate", [&](Dataset*, CalibrationOptions* o) {
+                                                    o->initial_T_cam_imu = all.cameras[0].T_cam_imu;
+                                                    o->initial_timeshift = all.cameras[0].timeshift_cam_imu;
+                                                    o->initial_imu = all.imu;
+                                                  }});
+    per_model.insert(per_model.begin() + 2, Variant{"intrinsics of all frames, fixed", [&](Dataset* d, CalibrationOptions*) {
+                                                    d->cameras[0].model = all_intr.cameras[0].camera;
+                                                  }});
+    if (model == VIC_IMU_CALIBRATED) {
+      // One IMU-intrinsic group at a time on top of the all-frames intrinsics: which one moves the
+      // weakly excited first window.
+      const std::pair<const char*, ParamGroup> groups[] = {{"intr. fixed + gyro scale", ParamGroup::kGyroScale},
+                                                           {"intr. fixed + gyro misalignment", ParamGroup::kGyroMisalignment},
+                                                           {"intr. fixed + g-sensitivity", ParamGroup::kGyroGSensitivity},
+                                                           {"intr. fixed + accel scale", ParamGroup::kAccelScale},
+                                                           {"intr. fixed + accel misalignment", ParamGroup::kAccelMisalignment}};
+      for (const auto& [label, group] : groups) {
+        per_model.push_back(Variant{label, [&, group = group](Dataset* d, CalibrationOptions* o) {
+                                      d->cameras[0].model = all_intr.cameras[0].camera;
+                                      o->extra_groups = param_group_bit(group);
+                                    }});
+      }
+    }
+    for (const Variant& v : per_model) {
+      std::vector<WindowFit> fits;
+      try {
+        for (const auto& win : windows) {
+          Dataset d = window(full, win[0], win[1]);
+          CalibrationOptions o;
+          o.imu_model = model;
+          v.change(&d, &o);
+          const CalibrationResult r = calibrate(d, VIC_BACKEND_BATCH_ML, o);
+          WindowFit f;
+          f.p = p_imu_cam(r);
+          f.R_C_B = r.cameras[0].T_cam_imu.topLeftCorner<3, 3>();
+          f.cov = r.cameras[0].cov_extrinsic;
+          f.timeshift = r.cameras[0].timeshift_cam_imu;
+          f.cost = r.normalized_cost;
+          f.iterations = r.iterations;
+          f.converged = r.converged;
+          f.S_g_diag = r.imu.S_g.diagonal();
+          f.sigma_S_g_diag = r.sigma_S_g.diagonal();
+          fits.push_back(f);
+        }
+        print_window_agreement(v.label, fits);
+      } catch (const Error& e) {
+        std::printf("  %-40s failed: %s\n", v.label, e.what());
+      }
+    }
+  }
+  std::printf("\n");
+}
+
+// ------------------------------------------------------------------------------------------------
+
 void bench_montecarlo(int seeds) {
   std::printf("== Monte Carlo: %d seeds, MPU9150-grade simulation, scale-misalignment-gsens ==\n", seeds);
   std::vector<Eigen::Matrix<double, 7, 1>> errors, sigmas;
@@ -412,7 +557,8 @@ void bench_bad() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool speed = argc == 1, euroc = argc == 1, extensions = argc == 1, montecarlo = argc == 1, bad = argc == 1;
+  bool speed = argc == 1, euroc = argc == 1, extensions = argc == 1, montecarlo = argc == 1, bad = argc == 1,
+       windows = argc == 1;
   int seeds = 100;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -420,11 +566,12 @@ int main(int argc, char** argv) {
     else if (a == "euroc") euroc = true;
     else if (a == "extensions") extensions = true;
     else if (a == "bad") bad = true;
+    else if (a == "windows") windows = true;
     else if (a == "montecarlo") {
       montecarlo = true;
       if (i + 1 < argc && std::atoi(argv[i + 1]) > 0) seeds = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [speed] [euroc] [extensions] [montecarlo [SEEDS]] [bad]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [speed] [euroc] [extensions] [windows] [montecarlo [SEEDS]] [bad]\n", argv[0]);
       return 2;
     }
   }
@@ -432,6 +579,7 @@ int main(int argc, char** argv) {
     if (speed) bench_speed();
     if (euroc && !extensions) bench_euroc(false);
     if (extensions) bench_euroc(true);
+    if (windows) bench_windows();
     if (montecarlo) bench_montecarlo(seeds);
     if (bad) bench_bad();
   } catch (const Error& e) {

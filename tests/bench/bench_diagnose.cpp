@@ -1,6 +1,7 @@
 // vic diagnose: wall and CPU time of a whole diagnosis of a 20 s simulated dataset (acceptance:
-// <= 30 s on one core), on clean data and on data hiding one and two effects, with what it named;
-// and, when the shared EuRoC data is there, of the 72 s imu_april recording.
+// <= 30 s on one core), on clean data and on data hiding one and two effects or a bias walk 7x the
+// stated one, with what it named, the bias_instability test, the held-out likelihood and step 2's
+// statistics; and, when the shared EuRoC data is there, of the 72 s imu_april recording.
 // Usage: bench_diagnose [RUNS (default 3)]
 #include <time.h>
 
@@ -46,6 +47,13 @@ void bench(const char* name, const vic::Dataset& dataset, int runs) {
   std::printf("%-34s frames %5zu  wall median %6.2f s (min %6.2f)  cpu median %6.2f s  steps %zu  causes %s\n", name,
               dataset.cameras[0].frames.size(), wall[wall.size() / 2], wall.front(), cpu[cpu.size() / 2],
               d.steps.size(), causes_of(d).c_str());
+  for (const vic::EffectTest& t : d.effects) {
+    if (t.effect != vic::Effect::kBiasInstability) continue;
+    std::printf("  bias_instability: LR %.4g  p %.3g  walk scale %.3g +- %.3g\n", t.statistic, t.p_value, t.estimate(0),
+                t.sigma.size() ? t.sigma(0) : 0.0);
+  }
+  std::printf("  held-out -2 ln L (Laplace): base %.1f  extended %.1f\n", d.gain.validation_neg2_log_likelihood_base,
+              d.gain.validation_neg2_log_likelihood_extended);
   // Step 2: the base fit's residual statistics against the replicas simulated from it.
   const vic::SimulationComparison& c = d.simulation_comparison;
   std::printf("  simulation comparison (%d replicas): %s\n", c.replicas, c.consistent ? "consistent" : "differs");
@@ -63,6 +71,7 @@ int main(int argc, char** argv) {
   struct Case {
     const char* name;
     std::function<void(vic::SimConfig*)> hide;
+    double walk_factor = 1.0;  // actual random walks = the stated (imu.yaml) x this
   };
   const std::vector<Case> cases = {
       {"20 s clean", [](vic::SimConfig*) {}},
@@ -70,11 +79,16 @@ int main(int argc, char** argv) {
       {"20 s line delay 30 us + noise x3", [](vic::SimConfig* c) {
          c->line_delay = 30e-6;
          c->imu_noise_scale = 3.0;
-       }}};
+       }},
+      {"20 s bias walk x7", [](vic::SimConfig*) {}, 7.0}};
   for (const Case& c : cases) {
     vic::SimConfig config;
     c.hide(&config);
-    bench(c.name, vic::simulate(config).dataset, runs);
+    config.imu_noise.gyroscope_random_walk *= c.walk_factor;
+    config.imu_noise.accelerometer_random_walk *= c.walk_factor;
+    vic::Dataset dataset = vic::simulate(config).dataset;
+    dataset.imu_noise = vic::ImuNoise();  // imu.yaml states the default walk
+    bench(c.name, dataset, runs);
   }
   const std::string euroc = std::string(VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
   if (std::filesystem::is_directory(euroc)) {

@@ -10,9 +10,16 @@
 //               about all axes over a level AprilGrid), pinhole-radtan and a fisheye through the
 //               Scaramuzza model: RMS error against the truth, the eq. 31 sigmas against the
 //               empirical spread, and ekf-pem against batch-ml on the same data (combined sigmas).
-//  derivatives  D_theta eps by forward against central differences: time and agreement.
+//  derivatives  D_theta eps by forward differences and by sensitivity propagation, on the simulated
+//               Hol setup and on EuRoC: time per LM iteration, the estimates against each other.
+//  euroc-study  (not in "all") the EuRoC estimate with one modelling choice changed at a time: time
+//               shift, IMU model, validation split, pixel sigma, IMU noise, initial values, a
+//               half-pixel corner offset, thirds of the recording.
+//  euroc-noise  (not in "all") the IMU noise densities scaled, each judged by the validation
+//               part's predictive log-likelihood.
 //  verbose      the estimator's progress on stderr (speed, euroc).
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +31,7 @@
 #include "common/error.hpp"
 #include "estimate/calibrate.hpp"
 #include "estimate/ekf_pem.hpp"
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 #include "math/so3.hpp"
 #include "sim/simulator.hpp"
@@ -40,23 +48,11 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::string data_dir() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
-}
-
-// The references of shared/data/README.md.
-Eigen::Matrix4d euroc_T_imu_cam() {
-  Eigen::Matrix4d T;
-  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0,
-      0, 1;
-  return T;
-}
-Eigen::Matrix3d basalt_R_imu_cam() {
-  return Eigen::Quaterniond(0.71231, -0.00724, 0.00754, 0.70178).normalized().toRotationMatrix();
-}
-const Eigen::Vector3d kBasaltP(-0.01677, -0.06894, 0.00514);
+// The EuRoC sequence and its references (tests/common/euroc_reference.hpp).
+using vic::test::basalt_R_imu_cam;
+using vic::test::euroc_dir;
+using vic::test::euroc_T_imu_cam;
+const Eigen::Vector3d kBasaltP = vic::test::basalt_p_imu_cam();
 
 Eigen::Vector3d p_imu_cam(const CalibrationResult& r) {
   const Eigen::Matrix4d& T = r.cameras[0].T_cam_imu;
@@ -85,7 +81,7 @@ void speed_and_euroc(bool speed, bool euroc) {
   double c = cpu_now();
   Dataset d;
   try {
-    d = load_dataset(data_dir());
+    d = load_dataset(euroc_dir());
   } catch (const Error& e) {
     std::printf("EuRoC data not available (%s): skipped\n", e.what());
     return;
@@ -231,22 +227,203 @@ void montecarlo(int seeds, bool fisheye) {
   std::printf("\n");
 }
 
-void derivatives() {
-  std::printf("derivatives: D_theta eps by forward vs central differences (Hol setup, pinhole, seed 1)\n");
-  const SimOutput sim = simulate(hol_config(1, false));
-  CalibrationOptions o;
-  for (EkfDerivatives m : {EkfDerivatives::kForwardDifference, EkfDerivatives::kCentralDifference}) {
+// (rotation d, p_imu_cam, time shift) of a against b, in a's sigmas: the largest |difference| / sigma.
+double difference_in_sigmas(const CalibrationResult& a, const CalibrationResult& b) {
+  Eigen::Matrix<double, 7, 1> d, sigma;
+  d.head<3>() = Log(R_cam_imu(b).transpose() * R_cam_imu(a));
+  d.segment<3>(3) = p_imu_cam(a) - p_imu_cam(b);
+  d(6) = a.cameras[0].timeshift_cam_imu - b.cameras[0].timeshift_cam_imu;
+  sigma << a.cameras[0].sigma_rotation_rad, a.cameras[0].sigma_translation_m, a.cameras[0].sigma_timeshift_s;
+  double worst = 0.0;
+  for (int i = 0; i < 7; ++i) {
+    if (sigma(i) > 0.0) worst = std::max(worst, std::abs(d(i)) / sigma(i));
+  }
+  return worst;
+}
+
+// D_theta eps by forward differences and by sensitivity propagation (exact) on one dataset: time
+// per LM iteration (the EKF runs: Jacobian and trial steps), and the forward-difference estimate's
+// difference from the exact-derivative one in sigmas.
+void compare_derivatives(const char* label, const Dataset& d, const CalibrationOptions& o) {
+  const char* names[2] = {"forward differences", "sensitivities"};
+  const EkfDerivatives methods[2] = {EkfDerivatives::kForwardDifference, EkfDerivatives::kSensitivity};
+  CalibrationResult results[2];
+  std::printf("  %s (%s%s):\n", label, imu_model_name(o.imu_model), o.estimate_timeshift ? " + time shift" : "");
+  std::printf("    %-20s %9s %9s %5s %14s %16s %14s\n", "method", "wall s", "CPU s", "iter", "EKF s / iter",
+              "vs exact, sigma", "sigma ratio");
+  for (int m : {1, 0}) {
     EkfPemOptions eo;
-    eo.derivatives = m;
+    eo.derivatives = methods[m];
     const Clock::time_point t = Clock::now();
-    const CalibrationResult r = calibrate_ekf_pem(sim.dataset, o, eo);
-    const double wall = wall_since(t);
-    const ExtrinsicError x = extrinsic_error(r, sim.truth);
-    std::printf("  %s: %.3f s (EKF runs %.3f s), %d iterations, rotation error %.4f mrad, translation error %.4f mm, "
-                "sigma rot x %.5f mrad, sigma p x %.5f mm\n",
-                m == EkfDerivatives::kForwardDifference ? "forward" : "central", wall, r.timing.integration_s,
-                r.iterations, 1e3 * x.e.head<3>().norm(), 1e3 * x.e.tail<3>().norm(), 1e3 * x.sigma(0),
-                1e3 * x.sigma(3));
+    const double c = cpu_now();
+    results[m] = calibrate_ekf_pem(d, o, eo);
+    const double wall = wall_since(t), cpu = cpu_now() - c;
+    const CalibrationResult& r = results[m];
+    double ratio = 0.0;  // largest |sigma / sigma_exact - 1| over rotation, translation
+    for (int i = 0; i < 3; ++i) {
+      ratio = std::max(ratio, std::abs(r.cameras[0].sigma_rotation_rad(i) / results[1].cameras[0].sigma_rotation_rad(i) - 1));
+      ratio = std::max(ratio, std::abs(r.cameras[0].sigma_translation_m(i) / results[1].cameras[0].sigma_translation_m(i) - 1));
+    }
+    std::printf("    %-20s %9.3f %9.3f %5d %14.3f %16.2e %14.2e%s\n", names[m], wall, cpu, r.iterations,
+                r.timing.integration_s / std::max(r.iterations, 1), difference_in_sigmas(r, results[1]), ratio,
+                r.converged ? "" : " NOT converged");
+  }
+}
+
+void derivatives() {
+  std::printf("derivatives: D_theta eps by forward differences and by sensitivity propagation\n");
+  CalibrationOptions o;
+  o.verbose = g_verbose;
+  compare_derivatives("simulated, Hol setup, pinhole, seed 1", simulate(hol_config(1, false)).dataset, o);
+  try {
+    const Dataset d = load_dataset(euroc_dir());
+    compare_derivatives("EuRoC imu_april cam0", d, o);
+    o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+    compare_derivatives("EuRoC imu_april cam0", d, o);
+  } catch (const Error& e) {
+    std::printf("  EuRoC data not available (%s): skipped\n", e.what());
+  }
+}
+
+// One EuRoC variant: distances to EuRoC's published extrinsics and to basalt's, the time shift and
+// the validation variance.
+void study_line(const char* label, const Dataset& d, const CalibrationOptions& o,
+                const EkfPemOptions& eo = EkfPemOptions()) {
+  try {
+    const CalibrationResult r = calibrate_ekf_pem(d, o, eo);
+    const Eigen::Matrix4d T_ref = euroc_T_imu_cam();
+    const Eigen::Vector3d p = p_imu_cam(r);
+    const double rot = Log(T_ref.topLeftCorner<3, 3>() * R_cam_imu(r)).norm();
+    const double rot_basalt = Log(basalt_R_imu_cam() * R_cam_imu(r)).norm();
+    std::printf("  %-44s p (%7.2f %7.2f %6.2f) mm | EuRoC %5.2f mm %5.2f mrad | basalt %5.2f mm %5.2f mrad | "
+                "shift %+.2f ms | val var %.3f loglik %.4f | it %d%s\n",
+                label, 1e3 * p.x(), 1e3 * p.y(), 1e3 * p.z(), 1e3 * (p - T_ref.topRightCorner<3, 1>()).norm(),
+                1e3 * rot, 1e3 * (p - kBasaltP).norm(), 1e3 * rot_basalt, 1e3 * r.cameras[0].timeshift_cam_imu,
+                r.validation_innovations.variance, r.validation_innovations.log_likelihood, r.iterations,
+                r.converged ? "" : " NOT converged");
+  } catch (const Error& e) {
+    std::printf("  %-44s failed: %s\n", label, e.what());
+  }
+}
+
+// The frames of [t_from, t_to) s after the first IMU sample (and the IMU over them, 1 s beyond).
+Dataset time_window(const Dataset& d, double t_from, double t_to) {
+  Dataset w = d;
+  const int64_t t0 = d.imu.front().t_ns;
+  auto in = [&](int64_t t, double margin) {
+    const double s = 1e-9 * static_cast<double>(t - t0);
+    return s >= t_from - margin && s < t_to + margin;
+  };
+  w.imu.clear();
+  for (const ImuSample& s : d.imu) {
+    if (in(s.t_ns, 1.0)) w.imu.push_back(s);
+  }
+  w.cameras[0].frames.clear();
+  for (const Frame& f : d.cameras[0].frames) {
+    if (in(f.t_ns, 0.0)) w.cameras[0].frames.push_back(f);
+  }
+  return w;
+}
+
+// Where ekf-pem's EuRoC estimate moves with each modelling choice (issue 4's accuracy item).
+void euroc_study() {
+  Dataset d;
+  try {
+    d = load_dataset(euroc_dir());
+  } catch (const Error& e) {
+    std::printf("EuRoC data not available (%s): skipped\n", e.what());
+    return;
+  }
+  std::printf("euroc-study: ekf-pem on EuRoC imu_april cam0, one choice changed at a time\n");
+  CalibrationOptions base;
+  study_line("baseline (calibrated, time shift, val 0.3)", d, base);
+  CalibrationOptions o = base;
+  o.estimate_timeshift = false;
+  study_line("no time shift", d, o);
+  o = base;
+  o.imu_model = VIC_IMU_SCALE_MISALIGNMENT;
+  study_line("imu model scale-misalignment", d, o);
+  o.imu_model = VIC_IMU_SCALE_MISALIGNMENT_GSENS;
+  study_line("imu model scale-misalignment-gsens", d, o);
+  for (double f : {0.0, 0.15, 0.5}) {
+    EkfPemOptions eo;
+    eo.validation_fraction = f;
+    char label[64];
+    std::snprintf(label, sizeof label, "validation fraction %.2f", f);
+    study_line(label, d, base, eo);
+  }
+  for (double px : {0.25, 0.5, 1.0}) {
+    o = base;
+    o.pixel_sigma_px = px;
+    char label[64];
+    std::snprintf(label, sizeof label, "pixel sigma %.2f px (fixed)", px);
+    study_line(label, d, o);
+  }
+  for (double k : {0.5, 2.0, 4.0, 10.0}) {
+    Dataset dn = d;
+    dn.imu_noise.gyroscope_noise_density *= k;
+    dn.imu_noise.accelerometer_noise_density *= k;
+    char label[64];
+    std::snprintf(label, sizeof label, "IMU noise densities x %.1f", k);
+    study_line(label, dn, base);
+  }
+  {
+    Dataset dn = d;
+    dn.imu_noise.accelerometer_noise_density *= 4.0;
+    study_line("accelerometer noise density x 4 only", dn, base);
+  }
+  o = base;
+  o.initial_T_cam_imu = euroc_T_imu_cam().inverse();
+  study_line("initial T_cam_imu = EuRoC's", d, o);
+  o = base;
+  o.max_iterations = 50;
+  {
+    // Restart from the estimate: a converged minimum does not move.
+    const CalibrationResult r = calibrate_ekf_pem(d, base);
+    o.initial_T_cam_imu = r.cameras[0].T_cam_imu;
+    o.initial_timeshift = r.cameras[0].timeshift_cam_imu;
+    study_line("restart from the estimate", d, o);
+  }
+  for (double shift : {-0.5, 0.5}) {
+    Dataset ds = d;
+    for (Frame& f : ds.cameras[0].frames) {
+      for (Observation& ob : f.observations) ob.uv += Eigen::Vector2d::Constant(shift);
+    }
+    char label[64];
+    std::snprintf(label, sizeof label, "corners shifted by %+.1f px (u and v)", shift);
+    study_line(label, ds, base);
+  }
+  const double span = 1e-9 * static_cast<double>(d.imu.back().t_ns - d.imu.front().t_ns);
+  for (int part = 0; part < 3; ++part) {
+    char label[64];
+    std::snprintf(label, sizeof label, "third %d of the recording only", part + 1);
+    EkfPemOptions eo;
+    eo.validation_fraction = 0.0;
+    study_line(label, time_window(d, part * span / 3, (part + 1) * span / 3), base, eo);
+  }
+}
+
+// The IMU noise densities that the EuRoC data support: ekf-pem with imu.yaml's densities scaled,
+// each judged by the validation part's predictive log-likelihood (larger is better), not by the
+// reference.
+void euroc_noise_study() {
+  Dataset d;
+  try {
+    d = load_dataset(euroc_dir());
+  } catch (const Error& e) {
+    std::printf("EuRoC data not available (%s): skipped\n", e.what());
+    return;
+  }
+  std::printf("euroc-noise: imu.yaml's white-noise densities scaled, validation log-likelihood per value\n");
+  for (double kg : {1.0, 4.0, 8.0, 16.0, 32.0}) {
+    for (double ka : {1.0, 4.0, 16.0, 32.0}) {
+      Dataset dn = d;
+      dn.imu_noise.gyroscope_noise_density *= kg;
+      dn.imu_noise.accelerometer_noise_density *= ka;
+      char label[64];
+      std::snprintf(label, sizeof label, "gyro x %.0f, accel x %.0f", kg, ka);
+      study_line(label, dn, CalibrationOptions());
+    }
   }
 }
 
@@ -254,7 +431,7 @@ void derivatives() {
 
 int main(int argc, char** argv) {
   const bool all = argc == 1 || (argc == 2 && std::string(argv[1]) == "verbose");
-  bool speed = all, euroc = all, mc = all, der = all;
+  bool speed = all, euroc = all, mc = all, der = all, study = false, noise_study = false;
   int seeds = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -262,6 +439,8 @@ int main(int argc, char** argv) {
     if (a == "verbose") g_verbose = 1;
     if (a == "euroc") euroc = true;
     if (a == "derivatives") der = true;
+    if (a == "euroc-study") study = true;
+    if (a == "euroc-noise") noise_study = true;
     if (a == "montecarlo") {
       mc = true;
       if (i + 1 < argc && std::atoi(argv[i + 1]) > 0) seeds = std::atoi(argv[++i]);
@@ -274,6 +453,8 @@ int main(int argc, char** argv) {
       montecarlo(seeds, true);
     }
     if (der) derivatives();
+    if (study) euroc_study();
+    if (noise_study) euroc_noise_study();
   } catch (const Error& e) {
     std::printf("error: %s\n", e.what());
     return 1;

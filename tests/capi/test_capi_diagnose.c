@@ -57,7 +57,7 @@ static void test_hidden_timeshift(void) {
     CHECK(vic_diagnosis_cause_at(d, 1) == NULL);
     CHECK(json != NULL && contains(json, "\"cause\": \"timeshift\""));
     n = vic_diagnosis_effect_count(d);
-    CHECK(n == 10); /* the vocabulary without bias_instability (not tested yet) */
+    CHECK(n == 11); /* the whole vocabulary */
     for (i = 0; i < n; ++i) {
       const char* name = NULL;
       double statistic = 0.0, p = 0.0, p_adj = 0.0, estimate[16], sigma[16];

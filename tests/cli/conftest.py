@@ -1,10 +1,15 @@
 """Shared helpers of the CLI tests: the `vic` binary (env var VIC_CLI) and running it."""
 import os
-import re
-import subprocess
+import sys
+from pathlib import Path
 
 import pytest
-import yaml
+
+# The runner and the YAML 1.2 reader are the Python package tests' (kept in their folder, which the
+# pip test runs on its own).
+sys.path.append(str(Path(__file__).resolve().parents[2] / "bindings" / "python" / "tests"))
+pytest.register_assert_rewrite("vic_test_helpers")
+from vic_test_helpers import load_yaml, run_command  # noqa: E402,F401 (load_yaml: for the tests)
 
 
 def vic_binary():
@@ -16,30 +21,7 @@ def vic_binary():
 
 def run_vic(*args, check_code=None):
     """Runs vic with args; returns the CompletedProcess (text mode). check_code asserts the exit."""
-    proc = subprocess.run([vic_binary(), *map(str, args)], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=600)
-    if check_code is not None:
-        assert proc.returncode == check_code, (
-            f"vic {' '.join(map(str, args))} exited {proc.returncode}, expected {check_code}\n"
-            f"stdout: {proc.stdout}\nstderr: {proc.stderr}")
-    return proc
-
-
-class Yaml12Loader(yaml.SafeLoader):
-    """PyYAML's safe loader with YAML 1.2's floats: PyYAML follows YAML 1.1, where a float needs a
-    '.', so it reads '3e-05' as a string. The values' meaning is checked with this loader; whether
-    YAML 1.1 readers (Kalibr) see numbers is a test of its own (test_simulate)."""
-
-
-Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
-    list("-+0123456789."))
-
-
-def load_yaml(path):
-    with open(path) as f:
-        return yaml.load(f, Loader=Yaml12Loader)
+    return run_command([vic_binary()], args, check_code=check_code)
 
 
 def assert_one_error_line(proc):

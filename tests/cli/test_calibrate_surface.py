@@ -137,6 +137,16 @@ def test_kalibr_out_scale_misalignment_maps_back_to_the_json(dataset, tmp_path):
     r = result["residuals"]
     assert 0 < px_mean <= np.sqrt(2) * r["reprojection_rms_px"] and px_median > 0 and px_std > 0
     assert abs(normalized_mean * r["pixel_sigma_px"] - px_mean) <= 1e-6 * px_mean
+    # The IMU samples' lines (per sample, README "What the IMU error lines mean"): the normalised
+    # figures are the rad/s and m/s^2 ones over Kalibr's sigma_d = density x sqrt(update_rate).
+    noise = load_yaml(dataset / "imu.yaml")
+    for sensor, key in (("Gyroscope", "gyroscope_noise_density"), ("Accelerometer", "accelerometer_noise_density")):
+        found = re.findall(sensor + r" error \(imu0\)(?: \[\S+\])?: +mean (\S+), median (\S+), std: (\S+)\n", text)
+        assert len(found) == 2, text
+        normalized, absolute = (tuple(map(float, m)) for m in found)
+        sigma_d = noise[key] * np.sqrt(noise["update_rate"])
+        assert all(abs(n * sigma_d - a) <= 1e-9 * a for n, a in zip(normalized, absolute)), (sensor, found)
+        assert absolute[0] > 0 and absolute[2] > 0
     imu = kalibr_load(tmp_path / "k" / "imu.yaml")["imu0"]
     assert imu["model"] == "scale-misalignment"
     M_accel = np.array(imu["accelerometers"]["M"])

@@ -56,6 +56,23 @@ def test_summary_and_base_model(shifted):
     assert "cause: none" in proc.stdout
 
 
+def test_summary_shows_where_the_simulation_differs(shifted):
+    # Step 2 in the text output: the base model (no time shift) against replicas simulated from it.
+    out = run_vic("diagnose", shifted, check_code=0).stdout
+    assert "simulated from the base fit (8 replicas): measured data differ in " in out
+    lines = out.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("simulated from the base fit"))
+    header = lines[start + 1].split()
+    assert header[:3] == ["statistic", "measured", "simulated"]
+    rows = [line.split() for line in lines[start + 2:]]
+    assert rows, out
+    names = {r[0] for r in rows}
+    # The hidden 3 ms shift leaves the gyro intervals' residuals far above the replicas'.
+    assert "imu_gyro_chi2" in names, out
+    gyro = next(r for r in rows if r[0] == "imu_gyro_chi2")
+    assert float(gyro[1]) > float(gyro[2])
+
+
 def test_clean_data_names_nothing(tmp_path):
     clean = simulate(tmp_path, "clean", "seed: 4\n")
     d = json.loads(run_vic("diagnose", clean, "--json", check_code=0).stdout)

@@ -15,6 +15,7 @@
 #include "jacobian_check.hpp"
 #include "math/so3.hpp"
 #include "models/camera.hpp"
+#include "mpu9150_setup.hpp"
 #include "sim/simulator.hpp"
 
 namespace vic {
@@ -47,24 +48,9 @@ int param_index(const CalibrationResult& r, const std::string& name) {
   return -1;
 }
 
-// Nikolic 2016 Table II (MPU9150) noise, 400 Hz IMU, 20 Hz camera, a 3 ms shift, ideal IMU
-// intrinsics.
+// Nikolic 2016 Table II (MPU9150) noise, 400 Hz IMU, 20 Hz camera, a 3 ms shift, an ideal IMU.
 SimConfig sim_config(uint64_t seed, double duration_s) {
-  SimConfig c;
-  c.seed = seed;
-  c.duration_s = duration_s;
-  c.imu_rate_hz = 400.0;
-  c.camera_rate_hz = 20.0;
-  c.timeshift_cam_imu = 0.003;
-  c.imu_noise.gyroscope_noise_density = 8.94e-5;
-  c.imu_noise.gyroscope_random_walk = 1.08e-5;
-  c.imu_noise.accelerometer_noise_density = 2.24e-3;
-  c.imu_noise.accelerometer_random_walk = 7.53e-5;
-  c.imu_noise.update_rate = 400.0;
-  c.trajectory.rotation_amplitude_rad *= 1.25;
-  c.trajectory.rotation_frequency_hz *= 1.25;
-  c.trajectory.position_frequency_hz *= 1.25;
-  return c;
+  return test::mpu9150_config(seed, duration_s, /*imu_intrinsics=*/false);
 }
 
 // Extrinsic error (rotation d with R = R_true Exp(d), p_imu_cam) of a result.

@@ -13,35 +13,15 @@
 #include "estimate/calibrate.hpp"
 #include "io/euroc.hpp"
 #include "math/so3.hpp"
+#include "euroc_reference.hpp"
+#include "mpu9150_setup.hpp"
 #include "sim/simulator.hpp"
 
 namespace vic {
 namespace {
 
-// Nikolic 2016 Table II (MPU9150), 400 Hz IMU, 20 Hz camera; IMU intrinsics of Table V's size
-// (scales ~1e-2, misalignments ~1e-2 rad for the gyro, ~1e-5 rad for the accelerometer), a small
-// g-sensitivity, a 3 ms shift; rotation 1.25 x the simulator's default amplitudes and frequencies
-// (peak rates ~2 rad/s, as hand-held calibration sequences such as EuRoC's).
-SimConfig mpu9150_config(uint64_t seed, double duration_s) {
-  SimConfig c;
-  c.seed = seed;
-  c.duration_s = duration_s;
-  c.imu_rate_hz = 400.0;
-  c.camera_rate_hz = 20.0;
-  c.timeshift_cam_imu = 0.003;
-  c.imu_noise.gyroscope_noise_density = 8.94e-5;
-  c.imu_noise.gyroscope_random_walk = 1.08e-5;
-  c.imu_noise.accelerometer_noise_density = 2.24e-3;
-  c.imu_noise.accelerometer_random_walk = 7.53e-5;
-  c.imu_noise.update_rate = 400.0;
-  c.S_g << 1.00218, 0.0, 0.0, -0.0163, 0.99023, 0.0, 0.00881, 0.00136, 1.00233;
-  c.S_a << 0.99861, 0.0000353, -0.0000257, 0.0000027, 1.00619, 0.0000464, 0.0000115, -0.0000116, 1.00574;
-  c.T_g << 2e-4, -1e-4, 3e-4, 1e-4, 2e-4, -2e-4, -3e-4, 1e-4, 1e-4;
-  c.trajectory.rotation_amplitude_rad *= 1.25;
-  c.trajectory.rotation_frequency_hz *= 1.25;
-  c.trajectory.position_frequency_hz *= 1.25;
-  return c;
-}
+using test::euroc_dir;
+using test::mpu9150_config;
 
 // Errors of (rotation d with R = R_true Exp(d), p_imu_cam, timeshift) and their reported covariance.
 struct ExtrinsicError {
@@ -280,6 +260,66 @@ TEST(BatchMl, Deterministic) {
   EXPECT_EQ(a.imu.T_g, b.imu.T_g);
 }
 
+TEST(BatchMl, ReportedStatisticsAreThoseOfTheReturnedEstimate) {
+  // The residual statistics recomputed from the returned estimate: the corners projected here from
+  // the returned frame states, extrinsics and camera (global shutter: the state is the frame's
+  // pose), the inertial cost parts from the per-interval details (evaluated at the returned
+  // estimate). A statistic of any earlier iterate differs from these by far more than rounding.
+  const SimOutput sim = simulate(mpu9150_config(4, 8.0));
+  CalibrationOptions o = gsens_options();
+  o.keep_residual_details = true;
+  const CalibrationResult r = calibrate(sim.dataset, VIC_BACKEND_BATCH_ML, o);
+  ASSERT_TRUE(r.converged);
+  ASSERT_TRUE(r.details.has_value());
+  const ResidualDetails& d = *r.details;
+  ASSERT_FALSE(d.corners.empty());
+  const Eigen::Matrix4d& T_cam_imu = r.cameras[0].T_cam_imu;
+  const Eigen::Matrix3d R_C_B = T_cam_imu.topLeftCorner<3, 3>();
+  const Eigen::Vector3d p_C_B = T_cam_imu.topRightCorner<3, 1>();
+  const std::vector<Frame>& frames = sim.dataset.cameras[0].frames;
+  double sum_sq_px = 0.0;
+  size_t k_data = 0;
+  for (const CornerResidual& c : d.corners) {
+    const FrameStateEstimate& f = d.frames[c.frame];
+    while (k_data < frames.size() && frames[k_data].t_ns != f.t_ns) ++k_data;
+    ASSERT_LT(k_data, frames.size());
+    const Observation* obs = nullptr;
+    for (const Observation& ob : frames[k_data].observations) {
+      if (ob.point_id == c.point_id) obs = &ob;
+    }
+    ASSERT_NE(obs, nullptr);
+    // p_W = R_W_T p_T; p_B = R_W_B^T (p_W - p_W_B); p_C = R_C_B p_B + p_C_B.
+    const Eigen::Vector3d p_B = f.R_W_B.transpose() * (d.R_W_T * obs->p_T - f.p_W_B);
+    Eigen::Vector2d uv;
+    ASSERT_TRUE(r.cameras[0].camera->project(R_C_B * p_B + p_C_B, &uv));
+    sum_sq_px += (uv - obs->uv).squaredNorm();
+  }
+  const double rows = 2.0 * static_cast<double>(d.corners.size());
+  const double rms_px = std::sqrt(sum_sq_px / rows);
+  EXPECT_NEAR(r.reprojection_rms_px, rms_px, 1e-10 * rms_px);
+  EXPECT_NEAR(r.visual_normalized_cost, sum_sq_px / (r.pixel_sigma_px * r.pixel_sigma_px) / rows,
+              1e-10 * r.visual_normalized_cost);
+  double gyro = 0.0, accel = 0.0, gyro_walk = 0.0, accel_walk = 0.0;
+  for (const ImuIntervalResidual& i : d.imu_intervals) {
+    gyro += i.gyro_white.squaredNorm();
+    accel += i.accel_white.squaredNorm();
+    gyro_walk += i.gyro_bias_walk.squaredNorm();
+    accel_walk += i.accel_bias_walk.squaredNorm();
+  }
+  EXPECT_NEAR(r.cost_parts.gyro_white, gyro, 1e-10 * gyro);
+  EXPECT_NEAR(r.cost_parts.accel_white, accel, 1e-10 * accel);
+  EXPECT_NEAR(r.cost_parts.gyro_bias_walk, gyro_walk, 1e-10 * gyro_walk);
+  EXPECT_NEAR(r.cost_parts.accel_bias_walk, accel_walk, 1e-10 * accel_walk);
+  const double inertial = gyro + accel + gyro_walk + accel_walk;
+  EXPECT_NEAR(r.imu_residuals.normalized_cost, inertial / (15.0 * static_cast<double>(d.imu_intervals.size())),
+              1e-10 * r.imu_residuals.normalized_cost);
+  // dof = rows - 15 per frame state - the estimated parameters.
+  const double dof = rows + 15.0 * static_cast<double>(d.imu_intervals.size()) -
+                     15.0 * static_cast<double>(d.frames.size()) - static_cast<double>(r.parameter_names.size());
+  const double cost = sum_sq_px / (r.pixel_sigma_px * r.pixel_sigma_px) + inertial;
+  EXPECT_NEAR(r.normalized_cost, cost / dof, 1e-10 * r.normalized_cost);
+}
+
 TEST(BatchMl, LevenbergMarquardtRecoversFromAPoorStart) {
   // A start 1.2 rad and 9 cm away from the truth: the first Gauss-Newton steps overshoot, the
   // damping takes over, and the estimate reaches the same minimum as from the initialisation.
@@ -308,21 +348,13 @@ TEST(BatchMl, SolversAgree) {
   EXPECT_NEAR(a.cameras[0].sigma_translation_m(0), b.cameras[0].sigma_translation_m(0), 1e-6 * a.cameras[0].sigma_translation_m(0));
 }
 
-std::string euroc_dir() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
-}
-
 TEST(BatchMl, EurocAgreesWithThePublishedCalibrations) {
   if (!std::ifstream(euroc_dir() + "/mav0/imu0/data.csv")) GTEST_SKIP() << "no EuRoC data at " << euroc_dir();
   const Dataset d = load_dataset(euroc_dir());
   // The references (shared/data/README.md): EuRoC's cam0 sensor.yaml (Kalibr) and basalt's.
-  Eigen::Matrix4d T_imu_cam;
-  T_imu_cam << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008,
-      0.0149672133247, 0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178,
-      0.00981073058949, 0, 0, 0, 1;
+  const Eigen::Matrix4d T_imu_cam = test::euroc_T_imu_cam();
   const Eigen::Vector3d p_euroc = T_imu_cam.topRightCorner<3, 1>();
-  const Eigen::Vector3d p_basalt(-0.01677, -0.06894, 0.00514);
+  const Eigen::Vector3d p_basalt = test::basalt_p_imu_cam();
   for (vic_imu_model model : {VIC_IMU_CALIBRATED, VIC_IMU_SCALE_MISALIGNMENT_GSENS}) {
     CalibrationOptions o;
     o.imu_model = model;

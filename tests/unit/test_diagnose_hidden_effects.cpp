@@ -1,8 +1,9 @@
 // The hidden-effect suite of `vic diagnose`: 20 s simulated datasets, each hiding one effect of the
 // vocabulary at a realistic magnitude (a few of them two, some none). The diagnosis must name exactly
 // the hidden effects (nothing on clean data) and its extended model must recover the hidden
-// magnitude within 3 sigma. Truth: the simulator's configuration. (bias_instability is not tested by
-// the diagnosis yet: diagnose/effects.hpp says why.)
+// magnitude within 3 sigma. Truth: the simulator's configuration. A bias walk stronger than stated
+// (bias_instability) is simulated with the walk densities x walk_factor while imu.yaml states the
+// default ones.
 //
 // Under AddressSanitizer (the Debug sanitizer build) only a subset runs: a diagnosis is ~10 fits and
 // the sanitized -O1 build is too slow for all of them; the Release build runs every case.
@@ -33,6 +34,7 @@ struct HiddenCase {
   std::function<void(SimConfig*)> hide;
   std::vector<std::string> expected;  // in any order
   bool sanitized_subset = false;
+  double walk_factor = 1.0;           // actual random-walk densities = stated x this
 };
 
 // gtest prints the case by its name (not its bytes).
@@ -44,9 +46,13 @@ std::vector<std::string> names_of(const std::vector<Effect>& effects) {
   return out;
 }
 
+// The test of effect e in the selection step that added it.
 const EffectTest* find_test(const Diagnosis& d, Effect e) {
-  for (const EffectTest& t : d.effects) {
-    if (t.effect == e) return &t;
+  for (const SelectionStep& s : d.steps) {
+    if (s.added != e) continue;
+    for (const EffectTest& t : s.tests) {
+      if (t.effect == e) return &t;
+    }
   }
   return nullptr;
 }
@@ -58,7 +64,7 @@ void expect_within_3_sigma(double estimate, double truth, double sigma, const ch
 }
 
 // The extended model's estimate of each hidden effect against the simulator's truth.
-void expect_recovered(const Diagnosis& d, const SimOutput& sim) {
+void expect_recovered(const Diagnosis& d, const SimOutput& sim, double walk_factor) {
   const SimConfig& c = sim.config;
   const CalibrationResult& r = d.extended_fit;
   const CameraCalibration& cam = r.cameras[0];
@@ -113,9 +119,13 @@ void expect_recovered(const Diagnosis& d, const SimOutput& sim) {
         expect_within_3_sigma(t->estimate(0), c.outlier_fraction, t->sigma(0), "outlier fraction");
         break;
       }
-      case Effect::kBiasInstability:
-        ADD_FAILURE() << "bias_instability is not tested, so it cannot be named";
+      case Effect::kBiasInstability: {
+        const EffectTest* t = find_test(d, e);
+        ASSERT_NE(t, nullptr);
+        ASSERT_EQ(t->sigma.size(), 1);
+        expect_within_3_sigma(t->estimate(0), walk_factor, t->sigma(0), "bias walk scale");
         break;
+      }
     }
   }
 }
@@ -128,7 +138,11 @@ TEST_P(HiddenEffect, NamesExactlyTheHiddenEffectsAndRecoversThem) {
   SimConfig config;
   config.seed = hc.seed;
   hc.hide(&config);
-  const SimOutput sim = simulate(config);
+  config.imu_noise.gyroscope_random_walk *= hc.walk_factor;
+  config.imu_noise.accelerometer_random_walk *= hc.walk_factor;
+  SimOutput sim = simulate(config);
+  sim.dataset.imu_noise.gyroscope_random_walk /= hc.walk_factor;  // imu.yaml states the default walk
+  sim.dataset.imu_noise.accelerometer_random_walk /= hc.walk_factor;
   DiagnosisOptions options;
   const Diagnosis d = diagnose(sim.dataset, options);
 
@@ -143,9 +157,15 @@ TEST_P(HiddenEffect, NamesExactlyTheHiddenEffectsAndRecoversThem) {
   if (!hc.expected.empty() && hc.expected != std::vector<std::string>{"outliers"}) {
     // The extended model explains the held-out frames better than the base model (not for outliers
     // alone: the camera-only check removes gross errors for both models, so there is nothing to gain).
-    EXPECT_LT(d.gain.validation_cost_extended, d.gain.validation_cost_base);
+    // And its held-out likelihood (states integrated out) is higher. The normalised cost does not
+    // rank noise models (a looser walk reweighs its rows), so for bias_instability alone only the
+    // likelihood is compared.
+    EXPECT_LT(d.gain.validation_neg2_log_likelihood_extended, d.gain.validation_neg2_log_likelihood_base);
+    if (hc.expected != std::vector<std::string>{"bias_instability"}) {
+      EXPECT_LT(d.gain.validation_cost_extended, d.gain.validation_cost_base);
+    }
   }
-  expect_recovered(d, sim);
+  expect_recovered(d, sim, hc.walk_factor);
 }
 
 const std::vector<HiddenCase> kCases = {
@@ -162,6 +182,9 @@ const std::vector<HiddenCase> kCases = {
     {"camera_intrinsics", 28, [](SimConfig* c) { c->camchain_error.focal_scale = 1.007; }, {"camera_intrinsics"}},
     {"imu_noise_scale", 29, [](SimConfig* c) { c->imu_noise_scale = 3.5; }, {"imu_noise_scale"}},
     {"outliers", 31, [](SimConfig* c) { c->outlier_fraction = 0.025; }, {"outliers"}, true},
+    {"bias_instability_5x", 32, [](SimConfig*) {}, {"bias_instability"}, false, 5.0},
+    {"bias_instability_7x", 33, [](SimConfig*) {}, {"bias_instability"}, false, 7.0},
+    {"bias_instability_10x", 34, [](SimConfig*) {}, {"bias_instability"}, false, 10.0},
     {"timeshift_and_gyro_scale", 41,
      [](SimConfig* c) {
        c->timeshift_cam_imu = -0.003;

@@ -13,7 +13,7 @@ namespace vic {
 namespace {
 
 constexpr int kReplicas = 4;
-constexpr double kFamilyAlpha = 0.01;  // Holm over the 9 statistics
+constexpr double kFamilyAlpha = 0.01;  // Holm over the 39 statistics
 
 SimulationComparison compare(const SimConfig& config) {
   const Dataset data = simulate(config).dataset;
@@ -59,7 +59,7 @@ TEST(SimulatedComparison, RefitOfAReplicaAgreesWithTheFit) {
   ModelFitRequest request;
   request.residual_details = true;
   const CalibrationResult fit = fit_model(data, DiagnosisModel(), request);
-  const Dataset replica = simulate_from_fit(data, fit, 1.0, 3);
+  const Dataset replica = simulate_from_fit(data, fit, 1.0, 1.0, 3);
   ASSERT_EQ(replica.cameras[0].frames.size(), fit.details->frames.size());
   EXPECT_GE(replica.imu.front().t_ns, data.imu.front().t_ns);
   // The replica is drawn from the fitted model, so refitting it must find the fit's extrinsics
@@ -78,7 +78,7 @@ TEST(SimulatedComparison, CleanDataDifferInNoStatistic) {
   config.seed = 5;
   config.duration_s = 10.0;
   const SimulationComparison c = compare(config);
-  ASSERT_EQ(c.statistics.size(), 9u);
+  ASSERT_EQ(c.statistics.size(), 15u + kSpectrumAxes * kSpectrumBands);
   EXPECT_TRUE(c.consistent) << describe(c);
   for (const StatisticComparison& s : c.statistics) EXPECT_FALSE(s.significant) << describe(c);
 }
@@ -105,6 +105,26 @@ TEST(SimulatedComparison, HiddenLineDelayShowsInTheImageRowCorrelation) {
   const StatisticComparison& row = find(c, "corr_image_row");
   EXPECT_TRUE(row.significant) << describe(c);
   EXPECT_GT(row.measured, row.simulated_mean) << describe(c);
+}
+
+// The replicas draw the stated walk: a walk 8x stronger in the measured data shows in the fitted
+// walk residuals (the states follow the drifting biases).
+TEST(SimulatedComparison, HiddenBiasWalkShowsInTheWalkResiduals) {
+  SimConfig config;
+  config.seed = 9;
+  config.duration_s = 10.0;
+  config.imu_noise.gyroscope_random_walk *= 8.0;
+  config.imu_noise.accelerometer_random_walk *= 8.0;
+  SimOutput sim = simulate(config);
+  sim.dataset.imu_noise = ImuNoise();  // imu.yaml states the default walk
+  const DiagnosisModel base;
+  ModelFitRequest request;
+  request.residual_details = true;
+  const CalibrationResult fit = fit_model(sim.dataset, base, request);
+  const SimulationComparison c = compare_with_simulation(sim.dataset, base, fit, kReplicas, kFamilyAlpha, 7);
+  const StatisticComparison& walk = find(c, "imu_accel_walk_chi2");
+  EXPECT_TRUE(walk.significant) << describe(c);
+  EXPECT_GT(walk.measured, walk.simulated_mean) << describe(c);
 }
 
 }  // namespace

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "common/error.hpp"
 #include "estimate/calibrate.hpp"
 #include "estimate/ekf_pem.hpp"
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 #include "math/so3.hpp"
 #include "sim/simulator.hpp"
@@ -139,19 +141,48 @@ TEST(EkfPem, AgreesWithBatchMl) {
   EXPECT_LT(std::abs(e.cameras[0].timeshift_cam_imu - b.cameras[0].timeshift_cam_imu), 2.0 * ts_combined);
 }
 
-TEST(EkfPem, DeterministicAndCentralDifferencesAgree) {
+TEST(EkfPem, DeterministicAndForwardDifferencesMatchSensitivities) {
+  // The default forward differences against the exact derivative (sensitivity propagation, checked
+  // against finite differences in test_ekf_sensitivity): the same estimate to a small fraction of
+  // its sigma, the same eq. 31 sigmas.
   const SimOutput sim = simulate(hol_config(6, 4.0));
   const CalibrationResult a = calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, hol_options());
   const CalibrationResult b = calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, hol_options());
   EXPECT_EQ(a.cameras[0].T_cam_imu, b.cameras[0].T_cam_imu);
   EXPECT_EQ(a.parameter_covariance, b.parameter_covariance);
-  EkfPemOptions central;
-  central.derivatives = EkfDerivatives::kCentralDifference;
-  const CalibrationResult c = calibrate_ekf_pem(sim.dataset, hol_options(), central);
+  EkfPemOptions exact;
+  exact.derivatives = EkfDerivatives::kSensitivity;
+  const CalibrationResult c = calibrate_ekf_pem(sim.dataset, hol_options(), exact);
   const ExtrinsicError xa = extrinsic_error(a, sim.truth), xc = extrinsic_error(c, sim.truth);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_LT(std::abs(xa.e(i) - xc.e(i)), 0.05 * xa.sigma(i)) << "component " << i;
-    EXPECT_NEAR(xa.sigma(i) / xc.sigma(i), 1.0, 1e-3) << "component " << i;
+    EXPECT_LT(std::abs(xa.e(i) - xc.e(i)), 0.01 * xc.sigma(i)) << "component " << i;
+    EXPECT_NEAR(xa.sigma(i) / xc.sigma(i), 1.0, 1e-4) << "component " << i;
+  }
+}
+
+TEST(EkfPem, ImuNoiseScaleSetsTheProcessNoiseAndTheLikelihoodFindsIt) {
+  // The IMU's actual white noise 3x the stated (imu.yaml's) densities: ekf-pem with
+  // imu_noise_scale 3 (the truth) predicts the held-out corners best, by the validation part's
+  // predictive log-likelihood, better than with the stated noise (1) or 3x too much (9).
+  SimConfig c = hol_config(8, 8.0);
+  c.imu_noise_scale = 3.0;
+  const SimOutput sim = simulate(c);
+  double loglik[3];
+  const double scales[3] = {1.0, 3.0, 9.0};
+  for (int i = 0; i < 3; ++i) {
+    CalibrationOptions o = hol_options();
+    o.imu_noise_scale = scales[i];
+    loglik[i] = calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, o).validation_innovations.log_likelihood;
+  }
+  EXPECT_GT(loglik[1], loglik[0]);
+  EXPECT_GT(loglik[1], loglik[2]);
+  CalibrationOptions bad = hol_options();
+  bad.imu_noise_scale = 0.0;
+  try {
+    calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, bad);
+    FAIL() << "imu_noise_scale 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), VIC_ERROR_INVALID_ARGUMENT);
   }
 }
 
@@ -171,24 +202,41 @@ TEST(EkfPem, BadInputIsRejected) {
   EXPECT_THROW(calibrate(no_frames, VIC_BACKEND_EKF_PEM, hol_options()), Error);
 }
 
-std::string euroc_dir() {
-  const char* env = std::getenv("VIC_SHARED_DATA_DIR");
-  return std::string(env ? env : VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
+TEST(EkfPem, OptionsOutsideHolsModelAreRefusedNotIgnored) {
+  const SimOutput sim = simulate(hol_config(3, 3.0));
+  auto status_with = [&](const std::function<void(CalibrationOptions&)>& set) {
+    CalibrationOptions o = hol_options();
+    set(o);
+    try {
+      calibrate(sim.dataset, VIC_BACKEND_EKF_PEM, o);
+    } catch (const Error& e) {
+      return e.status();
+    }
+    return VIC_OK;
+  };
+  EXPECT_EQ(status_with([](CalibrationOptions& o) { o.extra_groups = param_group_bit(ParamGroup::kLineDelay); }),
+            VIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_with([](CalibrationOptions& o) { o.robust_loss = CalibrationOptions::RobustLoss::kHuber; }),
+            VIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_with([](CalibrationOptions& o) { o.bias_walk_scale = 2.0; }), VIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_with([](CalibrationOptions& o) { o.initial_line_delay = 2e-5; }), VIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_with([](CalibrationOptions& o) { o.outlier_rejection_sigmas = -1.0; }),
+            VIC_ERROR_INVALID_ARGUMENT);
 }
+
+using test::euroc_dir;
 
 TEST(EkfPem, EurocAgreesWithThePublishedCalibration) {
   if (!std::ifstream(euroc_dir() + "/mav0/imu0/data.csv")) GTEST_SKIP() << "no EuRoC data at " << euroc_dir();
   const Dataset d = load_dataset(euroc_dir());
-  // EuRoC's cam0 sensor.yaml (Kalibr), shared/data/README.md.
-  Eigen::Matrix4d T_imu_cam;
-  T_imu_cam << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008,
-      0.0149672133247, 0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178,
-      0.00981073058949, 0, 0, 0, 1;
-  const Eigen::Vector3d p_basalt(-0.01677, -0.06894, 0.00514);
+  // EuRoC's cam0 sensor.yaml (Kalibr) and basalt's, shared/data/README.md.
+  const Eigen::Matrix4d T_imu_cam = test::euroc_T_imu_cam();
+  const Eigen::Vector3d p_basalt = test::basalt_p_imu_cam();
   // Hol's model (calibrated IMU) with the time shift, as EuRoC's Kalibr calibration. The two
   // references differ by 7 mm: ours lies within 2 mm of basalt's and 8 mm of EuRoC's (the issue's
-  // 6 mm is not reached: 7.6 mm, as batch-ml's 7.9 mm; bench_ekf_pem euroc), its rotation within
-  // 3 mrad of EuRoC's.
+  // 6 mm is not reached: 7.7 mm, as batch-ml's 7.9 mm; bench_ekf_pem euroc), its rotation within
+  // 3 mrad of EuRoC's. The translation moves by several mm with the IMU process noise (imu.yaml's
+  // densities are 8-16x below what the held-out likelihood prefers; bench_ekf_pem euroc-noise).
   const CalibrationResult r = calibrate(d, VIC_BACKEND_EKF_PEM, CalibrationOptions());
   EXPECT_TRUE(r.converged);
   const Eigen::Matrix4d T_cam_imu = r.cameras[0].T_cam_imu;

@@ -207,7 +207,7 @@ TEST(NoiseIdentification, BadInputGetsClearMessages) {
     EXPECT_TRUE(contains(e.what(), "imu.csv: ")) << e.what();
     EXPECT_TRUE(contains(e.what(), part)) << e.what();
   };
-  expect_bad(simulate_static_imu(test::euroc_like_static_imu(5.0, 9)), "the recording is too short: 5.0 s");
+  expect_bad(simulate_static_imu(test::euroc_like_static_imu(5.0, 9)), "the recording is too short: 5.000 s");
   expect_bad({}, "too short");
 
   std::vector<ImuSample> imu = good;

@@ -56,6 +56,16 @@ void print_summary(const ResultHandle& result) {
   std::cout << "IMU residual RMS " << imu.gyro_rms_rad_s << " rad/s, " << imu.accel_rms_m_s2 << " m/s^2; corner noise "
             << result.pixel_sigma_px() << " px; frames used " << result.frames_used() << ", dropped "
             << result.frames_dropped() << "; outliers removed " << result.outliers_removed() << std::endl;
+  if (result.has_validation()) {  // ekf-pem (Hol 2010 Sec. 5): N(0, 1) and white for a correct model
+    const ValidationStatistics v = result.validation();
+    std::cout << "validation (" << v.frames << " frames, " << v.count << " normalised innovations): mean " << v.mean
+              << ", variance " << v.variance << ", Ljung-Box Q(" << v.ljung_box_lags << ") " << v.ljung_box_q
+              << " (p " << v.ljung_box_p << ")";
+    if (result.has_validation(VIC_VALIDATION_INITIAL_GUESS)) {
+      std::cout << "; variance at the initial guess " << result.validation(VIC_VALIDATION_INITIAL_GUESS).variance;
+    }
+    std::cout << std::endl;
+  }
 }
 
 // The observability report on stderr (--verbose).

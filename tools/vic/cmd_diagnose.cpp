@@ -1,12 +1,17 @@
-// `vic diagnose DATASET [--base-model NAME] [--json]`: fits the base model, tests every effect of the
-// vocabulary, names the cause, fits the extended model and measures its gain on held-out frames
-// (conventions.md "Diagnosis"). stdout gets a summary, or with --json the diagnosis object;
-// progress goes to stderr.
+// `vic diagnose DATASET [--base-model NAME] [--json]`: fits the base model, compares its residuals with
+// data simulated from it, tests every effect of the vocabulary, names the cause, fits the extended
+// model and measures its gain on held-out frames (conventions.md "Diagnosis"). stdout gets a summary
+// (the effect tests, the cause, the gain, where the simulation differs), or with --json the diagnosis
+// object; progress goes to stderr.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 
@@ -69,6 +74,35 @@ class DiagnoseCommand : public Command {
     const std::array<double, 4> g = d.gain();
     std::printf("validation: normalised cost %.4f -> %.4f, reprojection RMS %.4f -> %.4f px\n", g[0], g[1], g[2],
                 g[3]);
+    print_simulation_comparison(nlohmann::json::parse(d.json()));
+  }
+
+  // Step 2: where the measured residual statistics differ from those of data simulated from the base
+  // fit (the significant ones, else the three farthest), by how much.
+  static void print_simulation_comparison(const nlohmann::json& diagnosis) {
+    const nlohmann::json& c = diagnosis.at("simulation_comparison");
+    if (c.is_null()) return;
+    std::vector<nlohmann::json> stats(c.at("statistics").begin(), c.at("statistics").end());
+    std::stable_sort(stats.begin(), stats.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+      return std::abs(a.at("z").get<double>()) > std::abs(b.at("z").get<double>());
+    });
+    size_t significant = 0;
+    for (const nlohmann::json& s : stats) significant += s.at("significant").get<bool>() ? 1 : 0;
+    std::printf("simulated from the base fit (%d replicas): %s in %zu of %zu residual statistics (Holm, alpha %.3g)\n",
+                c.at("replicas").get<int>(), significant > 0 ? "measured data differ" : "no difference",
+                significant, stats.size(), c.at("family_alpha").get<double>());
+    const size_t shown = significant > 0 ? significant : std::min<size_t>(3, stats.size());
+    std::printf("  %-28s %11s %11s %10s %8s %8s %10s%s\n", "statistic", "measured", "simulated", "sim. sd", "ratio",
+                "z", "p (Holm)", significant > 0 ? "" : "  (the farthest; none significant)");
+    for (size_t i = 0; i < shown; ++i) {
+      const nlohmann::json& s = stats[i];
+      const double measured = s.at("measured").get<double>(), mean = s.at("simulated_mean").get<double>();
+      char ratio[32] = "-";
+      if (mean != 0.0) std::snprintf(ratio, sizeof ratio, "%.3g", measured / mean);
+      std::printf("  %-28s %11.4g %11.4g %10.3g %8s %8.2f %10.3g\n", s.at("name").get<std::string>().c_str(),
+                  measured, mean, s.at("simulated_sigma").get<double>(), ratio, s.at("z").get<double>(),
+                  s.at("p_adjusted").get<double>());
+    }
   }
 
   std::string dataset_;

@@ -2,15 +2,15 @@
 
 The tests run against an installed vic package (`pip install .`, the ctest python.pip_install test)
 or a build tree's (PYTHONPATH=BUILD/python, VIC_CLI=BUILD/bin/vic; the ctest python.pytest test)."""
-import re
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 import vic
+
+pytest.register_assert_rewrite("vic_test_helpers")
+from vic_test_helpers import load_yaml, run_command  # noqa: E402,F401 (load_yaml: for the tests)
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -22,28 +22,7 @@ def vic_command():
 
 
 def run_vic(*args, check_code=None, timeout=600):
-    proc = subprocess.run([*vic_command(), *map(str, args)], capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL, timeout=timeout)
-    if check_code is not None:
-        assert proc.returncode == check_code, (
-            f"vic {' '.join(map(str, args))} exited {proc.returncode}, expected {check_code}\n"
-            f"stdout: {proc.stdout}\nstderr: {proc.stderr}")
-    return proc
-
-
-class Yaml12Loader(yaml.SafeLoader):
-    """PyYAML's safe loader with YAML 1.2 floats ('3e-05' is a number)."""
-
-
-Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
-    list("-+0123456789."))
-
-
-def load_yaml(path):
-    with open(path) as f:
-        return yaml.load(f, Loader=Yaml12Loader)
+    return run_command(vic_command(), args, check_code=check_code, timeout=timeout)
 
 
 def without_runtime(result_dict):

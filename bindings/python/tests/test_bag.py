@@ -1,4 +1,6 @@
 """vic import-bag: bags written (with rosbags) from a simulated dataset with images, imported back."""
+import os
+import stat
 from types import SimpleNamespace
 
 import numpy as np
@@ -117,6 +119,9 @@ def test_bag_time_stamps_with_the_receive_time(source, tmp_path):
     vic_bag.import_bag(bag_path, tmp_path / "out", IMU_TOPIC, [IMAGE_TOPIC], bag_time=True, progress=False)
     stamps, _ = read_imu(source)
     np.testing.assert_array_equal(read_imu(tmp_path / "out")[0], stamps + 1000)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "out").stat().st_mode) == 0o777 & ~umask  # as mkdir(), not mkdtemp's 0700
 
 
 def test_import_errors_name_the_problem(source, tmp_path):

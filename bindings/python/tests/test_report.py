@@ -1,6 +1,7 @@
 """vic report: one self-contained HTML file, rendered headless by Chromium and checked on a screenshot."""
 import os
 import re
+import stat
 import shutil
 import subprocess
 
@@ -74,8 +75,13 @@ def test_report_is_self_contained_with_the_summary(report, diagnose_dataset):
 def test_report_from_a_result_file(small_dataset, tmp_path):
     folder, _ = small_dataset
     vic.calibrate(folder).write_json(tmp_path / "r.json")
-    run_vic("report", tmp_path / "r.json", "--out", tmp_path / "only.html", check_code=0)
+    old_umask = os.umask(0o027)
+    try:
+        run_vic("report", tmp_path / "r.json", "--out", tmp_path / "only.html", check_code=0)
+    finally:
+        os.umask(old_umask)
     assert "No dataset given" in (tmp_path / "only.html").read_text()
+    assert stat.S_IMODE((tmp_path / "only.html").stat().st_mode) == 0o640  # 0666 less the umask, as open()
     run_vic("report", tmp_path / "r.json", "--dataset", folder, "--out", tmp_path / "both.html", check_code=0)
     assert (tmp_path / "both.html").read_text().count("data:image/png;base64,") == 3
     assert "No residual details" in (tmp_path / "both.html").read_text()

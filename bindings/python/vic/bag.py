@@ -18,6 +18,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from ._cli import parser
+from ._files import give_default_mode
 from ._error import Error, Status
 
 IMU_HEADER = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
@@ -137,6 +138,7 @@ def import_bag(bag: os.PathLike, out_dir: os.PathLike, imu_topic: str, image_top
                 shutil.copyfile(source, staging / name)
         if out_path.exists():
             out_path.rmdir()  # empty, checked above
+        give_default_mode(staging, directory=True)
         os.replace(staging, out_path)
     finally:
         if staging.exists():

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _api, _vic
 from ._cli import parser
+from ._files import give_default_mode
 from ._error import Error, Status
 
 AXES = ("x", "y", "z")
@@ -292,6 +293,7 @@ def write_atomically(path: Path, text: str) -> None:
     try:
         with os.fdopen(handle, "w", encoding="utf-8") as f:
             f.write(text)
+        give_default_mode(temporary)
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):
