@@ -2,12 +2,16 @@
 // <= 30 s on one core), on clean data and on data hiding one and two effects or a bias walk 7x the
 // stated one, with what it named, the bias_instability test, the held-out likelihood and step 2's
 // statistics; and, when the shared EuRoC data is there, of the 72 s imu_april recording.
-// Usage: bench_diagnose [RUNS (default 3)]
+// `inject`: effects injected into the real EuRoC data (the IMU clock shifted by 3 ms; the gyro's y
+// axis scaled by 1.01): what vic names, and the extended model fitted to the unmodified and the
+// injected data, whose difference must be what was injected (issue 6, "On the real data").
+// Usage: bench_diagnose [RUNS (default 3)] | bench_diagnose inject
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -15,6 +19,9 @@
 #include <vector>
 
 #include "diagnose/diagnose.hpp"
+#include "diagnose/effects.hpp"
+#include "estimate/calibrate.hpp"
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 #include "sim/simulator.hpp"
 
@@ -63,9 +70,65 @@ void bench(const char* name, const vic::Dataset& dataset, int runs) {
   }
 }
 
+// One injection: what vic names on the injected data, then the injected data's extended model (with
+// the injected effect in it) fitted to both recordings; `measure` prints the injected quantity.
+void bench_injection(const char* name, const vic::Dataset& real, vic::Effect injected,
+                     const std::function<void(vic::Dataset*)>& inject,
+                     const std::function<void(const vic::CalibrationResult&, const char*)>& measure) {
+  vic::Dataset modified = real;
+  inject(&modified);
+  const auto t0 = std::chrono::steady_clock::now();
+  const vic::Diagnosis d = vic::diagnose(modified, vic::DiagnosisOptions());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s: diagnose %.1f s, causes %s\n", name, wall, causes_of(d).c_str());
+  for (const vic::EffectTest& t : d.effects) {
+    if (t.effect != injected) continue;
+    std::printf("  %s against the base model: statistic %.4g (dof %d), rank %d of %zu, one-step estimate",
+                vic::effect_name(injected), t.statistic, t.dof,
+                static_cast<int>(&t - d.effects.data()) + 1, d.effects.size());
+    for (int i = 0; i < t.estimate.size(); ++i) std::printf(" %.6g", t.estimate(i));
+    std::printf("\n");
+  }
+  vic::DiagnosisModel model = d.extended;
+  if (!model.has(injected)) model.added.push_back(injected);
+  const vic::CalibrationOptions o = vic::model_options(model, 0.0, nullptr);
+  std::printf("  model %s fitted to both:\n", model.name().c_str());
+  measure(vic::calibrate(real, VIC_BACKEND_BATCH_ML, o), "unmodified");
+  measure(vic::calibrate(modified, VIC_BACKEND_BATCH_ML, o), "injected  ");
+}
+
+int bench_injections() {
+  const std::string euroc = vic::test::euroc_dir();
+  if (!std::filesystem::is_directory(euroc)) {
+    std::printf("bench_diagnose inject: %s not found; skipped\n", euroc.c_str());
+    return 0;
+  }
+  const vic::Dataset real = vic::load_dataset(euroc);
+  bench_injection(
+      "EuRoC, IMU clock + 3 ms (every IMU stamp + 3e6 ns)", real, vic::Effect::kTimeshift,
+      [](vic::Dataset* d) {
+        for (vic::ImuSample& s : d->imu) s.t_ns += 3000000;
+      },
+      [](const vic::CalibrationResult& r, const char* label) {
+        std::printf("    %s timeshift_cam_imu %.4f +- %.4f ms\n", label, 1e3 * r.cameras[0].timeshift_cam_imu,
+                    1e3 * r.cameras[0].sigma_timeshift_s);
+      });
+  bench_injection(
+      "EuRoC, gyro y x 1.01", real, vic::Effect::kGyroScale,
+      [](vic::Dataset* d) {
+        for (vic::ImuSample& s : d->imu) s.gyro.y() *= 1.01;
+      },
+      [](const vic::CalibrationResult& r, const char* label) {
+        std::printf("    %s S_g diagonal %.5f %.5f %.5f +- %.5f %.5f %.5f\n", label, r.imu.S_g(0, 0), r.imu.S_g(1, 1),
+                    r.imu.S_g(2, 2), r.sigma_S_g(0, 0), r.sigma_S_g(1, 1), r.sigma_S_g(2, 2));
+      });
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "inject") return bench_injections();
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   std::printf("bench_diagnose: %d runs each (acceptance: a 20 s dataset in <= 30 s on one core)\n", runs);
   struct Case {
@@ -90,7 +153,7 @@ int main(int argc, char** argv) {
     dataset.imu_noise = vic::ImuNoise();  // imu.yaml states the default walk
     bench(c.name, dataset, runs);
   }
-  const std::string euroc = std::string(VIC_SHARED_DATA_DIR) + "/euroc-imu-april-cam0";
+  const std::string euroc = vic::test::euroc_dir();
   if (std::filesystem::is_directory(euroc)) {
     bench("EuRoC imu_april cam0 (72 s)", vic::load_dataset(euroc), 1);
   }
