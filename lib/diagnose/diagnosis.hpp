@@ -16,7 +16,9 @@ struct DiagnosisOptions {
   DiagnosisModel base;               // default: calibrated without time shift (Hol 2010's model)
   double family_alpha = 0.01;        // family-wise error rate of each selection step (Holm)
   double estimation_fraction = 0.7;  // share of the frames' time span fitted; the rest validates
-  int max_effects = 4;               // forward selection stops after this many
+  // Forward selection stops after this many effects; by default the whole vocabulary, i.e. it runs
+  // until no effect is significant (a smaller cap leaves significant effects unnamed).
+  int max_effects = kNumEffects;
   int verbose = 0;                   // 1: progress on stderr
   int simulation_replicas = 8;       // replicas of the base fit simulated (diagnose/simulated_comparison.hpp); 0: none
 };
