@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -238,11 +237,8 @@ CalibrationResult calibrate_batch_ml(const Dataset& dataset, const CalibrationOp
   result.imu_model = opt.imu_model;
 
   // 2. Camera-only consistency check.
-  CameraOnlyOptions co;
-  co.pixel_sigma_px = opt.pixel_sigma_px;
-  co.outlier_sigmas = opt.outlier_rejection_sigmas > 0.0 ? opt.outlier_rejection_sigmas
-                                                          : std::numeric_limits<double>::infinity();
-  const CameraOnlyFit fit = fit_camera_only(*cam.model, cam.frames, co);
+  const CameraOnlyFit fit = fit_camera_only(
+      *cam.model, cam.frames, camera_only_options(opt.pixel_sigma_px, opt.outlier_rejection_sigmas));
   std::vector<int> valid;
   for (int k = 0; k < static_cast<int>(cam.frames.size()); ++k) {
     if (fit.frames[k].valid) valid.push_back(k);

@@ -3,11 +3,20 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "detect/pose_fit.hpp"
 #include "math/so3.hpp"
 
 namespace vic {
+
+CameraOnlyOptions camera_only_options(double pixel_sigma_px, double outlier_rejection_sigmas) {
+  CameraOnlyOptions co;
+  co.pixel_sigma_px = pixel_sigma_px;
+  co.outlier_sigmas =
+      outlier_rejection_sigmas > 0.0 ? outlier_rejection_sigmas : std::numeric_limits<double>::infinity();
+  return co;
+}
 namespace {
 
 constexpr int kMaxRemovalRounds = 10;

@@ -27,6 +27,10 @@ struct CameraOnlyOptions {
   double pixel_sigma_px = 0.0;
 };
 
+// The check as both backends run it: CalibrationOptions::pixel_sigma_px and
+// outlier_rejection_sigmas (0: no bound, every corner kept).
+CameraOnlyOptions camera_only_options(double pixel_sigma_px, double outlier_rejection_sigmas);
+
 struct FramePoseFit {
   bool valid = false;
   Eigen::Matrix3d R_T_C = Eigen::Matrix3d::Identity();  // camera attitude in the target frame

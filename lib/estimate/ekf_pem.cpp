@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -143,11 +142,8 @@ CalibrationResult calibrate_ekf_pem(const Dataset& dataset, const CalibrationOpt
   result.imu_model = options.imu_model;
 
   // 2. Camera-only consistency check.
-  CameraOnlyOptions co;
-  co.pixel_sigma_px = options.pixel_sigma_px;
-  co.outlier_sigmas = options.outlier_rejection_sigmas > 0.0 ? options.outlier_rejection_sigmas
-                                                             : std::numeric_limits<double>::infinity();
-  const CameraOnlyFit fit = fit_camera_only(*cam.model, cam.frames, co);
+  const CameraOnlyFit fit = fit_camera_only(
+      *cam.model, cam.frames, camera_only_options(options.pixel_sigma_px, options.outlier_rejection_sigmas));
   const double sigma_px = std::max(fit.sigma_px, kMinPixelSigma);
   std::vector<EkfFrame> all_frames;
   for (size_t k = 0; k < cam.frames.size(); ++k) {

@@ -31,25 +31,22 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "common/error.hpp"
 #include "estimate/calibrate.hpp"
+#include "euroc_reference.hpp"
 #include "io/euroc.hpp"
 #include "math/so3.hpp"
-#include "sim/simulator.hpp"
-#include "euroc_reference.hpp"
 #include "mpu9150_setup.hpp"
+#include "sim/simulator.hpp"
 
 using namespace vic;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double wall_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using vic::test::Clock;
+using vic::test::cpu_now;
+using vic::test::wall_since;
 double peak_rss_mb() {
   rusage u;
   getrusage(RUSAGE_SELF, &u);

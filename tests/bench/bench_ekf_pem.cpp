@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "common/error.hpp"
 #include "estimate/calibrate.hpp"
 #include "estimate/ekf_pem.hpp"
@@ -40,13 +41,9 @@ using namespace vic;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double wall_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using vic::test::Clock;
+using vic::test::cpu_now;
+using vic::test::wall_since;
 
 // The EuRoC sequence and its references (tests/common/euroc_reference.hpp).
 using vic::test::basalt_R_imu_cam;
